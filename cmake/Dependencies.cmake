@@ -1,0 +1,16 @@
+# Every dependency is a Debian 12 package (scripts/setup.sh installs them);
+# configuring and building download nothing.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nanoflann REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)   # ships only a .pc file
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+if(OVICUT_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(OVICUT_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,16 @@
+# ovicut_layer(NAME DIR [LINKS ...]): a static library from every .cpp below DIR.
+# Sources are globbed so that a module added in its own folder needs no edit here.
+function(ovicut_layer name dir)
+  cmake_parse_arguments(L "" "" "LINKS;EXCLUDE" ${ARGN})
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
+  foreach(ex IN LISTS L_EXCLUDE)
+    list(FILTER srcs EXCLUDE REGEX "${ex}")
+  endforeach()
+  if(NOT srcs)
+    set(srcs ${PROJECT_SOURCE_DIR}/cmake/empty.cpp)
+  endif()
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${L_LINKS} PRIVATE ovicut_warnings)
+  target_link_libraries(${name} PUBLIC ovicut_sanitize)
+endfunction()

@@ -1,0 +1,240 @@
+#pragma once
+// The cell configuration: one TOML file describes a cell; it is loaded once at
+// start-up (config/loader.hpp) into this plain struct and handed to the layers.
+// Nothing else reads the file. Units: mm, ms, kPa, degrees in the file;
+// the loader converts angles to radians where a field says "rad".
+//
+// Each section's keys, types, ranges and defaults are documented in
+// config/cell.example.toml, which is the reference for plant engineers.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "algo/base/pose.hpp"
+#include "algo/kinematics/opw_parameters.hpp"
+
+namespace ovicut::config {
+
+// ---- valve terminal -------------------------------------------------------
+
+enum class ModbusTransport { Tcp, Rtu };
+
+// Addresses of every signal in the valve terminal's tables (interfaces.md,
+// "default Modbus map"). A plant can remap every address.
+struct ModbusMap {
+  // coils
+  std::uint16_t clamp1_close = 0, clamp1_open = 1, clamp2_close = 2, clamp2_open = 3, cutter_on = 4;
+  // discrete inputs
+  std::uint16_t clamp1_closed = 0, clamp1_opened = 1, clamp2_closed = 2, clamp2_opened = 3;
+  std::uint16_t carcass_present = 4, estop_ok = 5, guard_ok = 6, cutter_running = 7;
+  // input registers, kPa
+  std::uint16_t supply_pressure = 0, clamp1_pressure = 1, clamp2_pressure = 2;
+  // holding registers
+  std::uint16_t heartbeat = 0;
+};
+
+struct ValveTerminalConfig {
+  ModbusTransport transport = ModbusTransport::Tcp;
+  std::string host = "127.0.0.1";  // TCP
+  int port = 502;                  // TCP
+  std::string serial_device = "/dev/ttyS0";  // RTU
+  int baud = 115200;                          // RTU
+  char parity = 'N';                          // RTU: N, E or O
+  int data_bits = 8, stop_bits = 1;           // RTU
+  int unit_id = 1;
+  ModbusMap map;
+  int pulse_ms = 200;             // solenoid pulse length
+  int stroke_timeout_ms = 1500;   // from the start of the pulse to the limit switch
+  int settle_ms = 1000;           // closed switch to minimum pressure
+  int min_clamp_pressure_kpa = 400;
+  int min_supply_pressure_kpa = 450;
+  int response_timeout_ms = 50;   // per Modbus request
+  int poll_period_ms = 10;        // I/O thread exchange period
+  int heartbeat_period_ms = 50;   // holding register counter; the terminal's watchdog is 1 s
+  int reconnect_min_ms = 100;     // bounded back-off
+  int reconnect_max_ms = 2000;
+};
+
+// ---- robot links ------------------------------------------------------------
+
+enum class LinkTransport { Can, Udp };
+
+struct RobotLinkConfig {
+  LinkTransport transport = LinkTransport::Can;
+  std::string can_interface = "can0";    // transport can
+  std::string udp_local = "127.0.0.1:0";  // transport udp: HOST:PORT
+  std::string udp_remote = "127.0.0.1:0";
+  int node_id = 1;                        // 1..15, see docs/robot-link.md
+  int heartbeat_period_ms = 100;
+  int heartbeat_timeout_ms = 500;
+  int ack_timeout_ms = 200;
+  int command_retries = 2;
+};
+
+// ---- robots -------------------------------------------------------------------
+
+struct RobotModelConfig {
+  std::string model;          // e.g. "IRB 1600-10/1.45"
+  OpwParameters opw;          // offsets in rad
+  JointLimits limits;         // rad
+  Joints joint_speed{};       // rad/s, for motion-time estimates in the simulator
+  Joints park{};              // rad: the park joint position, in the safe zone
+  double speed_mm_s = 250;    // Cartesian speed for cut paths (RAPID speeddata)
+  int zone_mm = 1;            // RAPID zonedata between waypoints
+};
+
+// ---- scanning -----------------------------------------------------------------
+
+struct ScanPose {
+  int area = 0;   // 1..areas, top to bottom
+  int index = 0;  // 1..per area
+  Pose flange;    // A: {O1}->{E1}, commanded
+};
+
+struct ScanConfig {
+  double hold_s = 2.0;          // standstill per pose (the paper: 2 s)
+  std::vector<ScanPose> poses;  // the paper: 25 = 5 areas x 5 scans
+};
+
+struct ScannerConfig {
+  double working_distance_mm = 640;  // best focus (the paper)
+  double range_min_mm = 400, range_max_mm = 900;
+  double fov_h_deg = 60, fov_v_deg = 45;
+  int trigger_timeout_ms = 3000;
+};
+
+// ---- cutting scheme ---------------------------------------------------------------
+
+enum class StartSide { LowY, HighY };
+
+struct CuttingConfig {
+  double neck_ratio = 0.20;               // cut 1 between z_neck and z_foreleg
+  std::array<double, 5> ratios{0.30, 0.50, 0.60, 0.67, 0.77};  // cuts 3..7 between z_foreleg and z_hindleg
+  double slab_mm = 3.0;                   // half-width of the slab around a cut plane
+  double waypoint_spacing_mm = 10.0;
+  double cut_depth_mm = 0.0;
+  double clearance_mm = 50.0;
+  std::array<int, 7> order{1, 2, 3, 4, 5, 6, 7};
+  StartSide start_side = StartSide::LowY;
+  double centre_radius_mm = 150.0;        // z_neck: lowest point within this of the centre line
+  double voxel_mm = 2.0;
+  int outlier_k = 16;
+  double outlier_std = 2.0;
+  int min_slab_points = 30;
+  // size envelope (cutting-scheme.md)
+  double height_min_mm = 800, height_max_mm = 1500;
+  double width_min_mm = 200, width_max_mm = 500;
+  double facing_max_deg = 15;
+};
+
+// ---- calibration ----------------------------------------------------------------
+
+struct CalibrationConfig {
+  std::string file = "calib.json";
+  std::string method = "robust";        // robust | paper
+  double noise_rot_deg = 0.05;          // pose-noise priors, per axis
+  double noise_mm = 0.1;
+  int max_age_days = 30;
+  double max_residual_rot_deg = 0.5;    // validity limits on the rms residuals
+  double max_residual_mm = 2.0;
+  // the paper method's parameters (seed 2.2)
+  std::array<double, 4> mu{1, 1, 1, 1};
+  int svrg_m = 3;
+  double eta0 = 0.1;
+  int max_iterations = 5000;
+  double tolerance = 1e-10;
+  // calibration mode in the cell: where both robots go
+  std::vector<Joints> scan_robot_poses;  // rad
+  std::vector<Joints> cut_robot_poses;   // rad
+};
+
+// ---- cutter -----------------------------------------------------------------------
+
+struct CutterConfig {
+  Pose tool;                   // {U} in {E2}
+  double steriliser_dwell_s = 8.0;
+  int spin_up_ms = 300;        // cutter running input expected within this
+};
+
+// ---- fixture, carcass id, capacities, timing -----------------------------------------
+
+struct CropBox {
+  std::string name;
+  Vec3 min = Vec3::Zero();  // {O2}, mm
+  Vec3 max = Vec3::Zero();
+};
+
+enum class CarcassIdSource { Counter, Register };
+
+struct CarcassIdConfig {
+  CarcassIdSource source = CarcassIdSource::Counter;
+  std::uint16_t register_address = 1;  // holding register the line writes (source = register)
+  int first = 1;                       // first counter value
+};
+
+struct CapacityConfig {
+  int max_points_per_scan = 300000;
+  int max_scans = 32;
+  int max_calibration_samples = 512;
+  int max_waypoints_per_cut = 400;
+};
+
+struct TimingConfig {
+  int control_period_ms = 4;
+};
+
+struct SafetyConfig {
+  int debounce_ms = 20;
+};
+
+struct PathsConfig {
+  std::string journal = "ovicut.journal";
+  std::string status = "ovicut.status";
+  std::string control_socket = "ovicut.sock";
+  std::string output_dir = "ovicut-out";
+};
+
+// ---- simulator ------------------------------------------------------------------------
+// The true geometry and the models' parameters of `ovicut sim`; a real cell's
+// file keeps the section (the loader wants every key) and it is ignored by `run`.
+
+struct SimConfig {
+  std::uint64_t seed = 1;
+  Pose true_X;                   // {E1}->{S}: scanner on the scanning robot's flange
+  Pose true_Y;                   // {O1}->{O2}: base to base
+  Pose true_Z;                   // {E2}->{T}: calibration target on the cutting robot's flange
+  double scanner_noise_mm = 0.2;  // per point, along the ray
+  double stray_fraction = 0.002;  // points floating in front of the surface
+  double hole_fraction = 0.01;    // points dropped in patches
+  double point_spacing_mm = 2.0;  // scanner sampling on the carcass surface
+  double time_scale = 50.0;       // simulated seconds per wall second without --realtime
+  int calibration_samples = 30;
+  double robot_speed_deg_s = 90;  // joint speed of the simulated robots
+};
+
+// ---- the whole cell -----------------------------------------------------------------
+
+struct CellConfig {
+  std::string source;  // file name it was read from, for messages
+  std::string name = "cell";
+  ValveTerminalConfig valve_terminal;
+  RobotLinkConfig scan_link;
+  RobotLinkConfig cut_link;
+  RobotModelConfig scan_robot;
+  RobotModelConfig cut_robot;
+  ScanConfig scan;
+  ScannerConfig scanner;
+  CuttingConfig cutting;
+  CalibrationConfig calibration;
+  CutterConfig cutter;
+  std::vector<CropBox> crop_boxes;
+  CarcassIdConfig carcass_id;
+  CapacityConfig capacity;
+  TimingConfig timing;
+  SafetyConfig safety;
+  PathsConfig paths;
+  SimConfig sim;
+};
+
+}  // namespace ovicut::config
