@@ -54,6 +54,7 @@ struct ValveTerminalConfig {
   int heartbeat_period_ms = 50;   // holding register counter; the terminal's watchdog is 1 s
   int reconnect_min_ms = 100;     // bounded back-off
   int reconnect_max_ms = 2000;
+  int stale_ms = 100;             // inputs older than this read as invalid (terminal lost)
 };
 
 // ---- robot links ------------------------------------------------------------
@@ -70,6 +71,9 @@ struct RobotLinkConfig {
   int heartbeat_timeout_ms = 500;
   int ack_timeout_ms = 200;
   int command_retries = 2;
+  int frame_base_id = 0x100;       // 11-bit CAN id base; ids base..base+0x7F (docs/robot-link.md)
+  int path_frames_per_step = 32;   // path-download frames sent per control step
+  int rx_frames_per_step = 256;    // frames read per control step at most
 };
 
 // ---- robots -------------------------------------------------------------------
@@ -126,6 +130,12 @@ struct CuttingConfig {
   double height_min_mm = 800, height_max_mm = 1500;
   double width_min_mm = 200, width_max_mm = 500;
   double facing_max_deg = 15;
+  // planner (docs/planning.md): a gap along a slab's contour longer than this
+  // separates two parts; a foreleg tip reaches at least this far beyond the
+  // body's widest point; the voxel grid holds at most max_voxels voxels.
+  double part_gap_mm = 25.0;
+  double foreleg_min_reach_mm = 40.0;
+  int max_voxels = 1000000;
 };
 
 // ---- calibration ----------------------------------------------------------------
@@ -208,6 +218,7 @@ struct SimConfig {
   double stray_fraction = 0.002;  // points floating in front of the surface
   double hole_fraction = 0.01;    // points dropped in patches
   double point_spacing_mm = 2.0;  // scanner sampling on the carcass surface
+  double scanner_max_incidence_deg = 80.0;  // surfaces seen more obliquely than this return no point
   double time_scale = 50.0;       // simulated seconds per wall second without --realtime
   int calibration_samples = 30;
   double robot_speed_deg_s = 90;  // joint speed of the simulated robots

@@ -1,0 +1,127 @@
+#include <algorithm>
+#include <cmath>
+
+#include "config/load_sections.hpp"
+
+namespace ovicut::config::detail {
+
+void load_scan(Section s, ScanConfig& sc, std::size_t max_scans) {
+  sc.hold_s = s.real("hold_s", 0, 60);
+  auto poses = s.tables("poses", 1, max_scans);
+  sc.poses.clear();
+  for (auto& p : poses) {
+    ScanPose sp;
+    sp.area = p.int32("area", 1, 100);
+    sp.index = p.int32("index", 1, 100);
+    // A pose table here is inline in the entry: position_mm + orientation.
+    const auto pos = p.reals<3>("position_mm", -1e5, 1e5);
+    const bool has_q = p.has("quaternion");
+    if (has_q == p.has("rpy_deg")) {
+      p.fail("rpy_deg", "give exactly one orientation (expected quaternion = [w, x, y, z] or rpy_deg = [roll, pitch, yaw])");
+    }
+    sp.flange.t = Vec3(pos[0], pos[1], pos[2]);
+    if (has_q) {
+      const auto q = p.reals<4>("quaternion", -1.0, 1.0);
+      const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+      if (std::abs(n - 1.0) > 1e-3) p.fail("quaternion", "is not a unit quaternion (expected norm 1 within 1e-3)");
+      sp.flange.R = Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+    } else {
+      const auto r = p.reals<3>("rpy_deg", -360.0, 360.0);
+      sp.flange.R = (Eigen::AngleAxisd(deg2rad(r[2]), Vec3::UnitZ()) * Eigen::AngleAxisd(deg2rad(r[1]), Vec3::UnitY()) *
+                     Eigen::AngleAxisd(deg2rad(r[0]), Vec3::UnitX()))
+                        .toRotationMatrix();
+    }
+    for (const auto& q : sc.poses) {
+      if (q.area == sp.area && q.index == sp.index) {
+        p.fail("index", "area " + std::to_string(sp.area) + " index " + std::to_string(sp.index) +
+                            " is given twice (expected each area/index once)");
+      }
+    }
+    p.finish();
+    sc.poses.push_back(sp);
+  }
+  s.finish();
+}
+
+void load_scanner(Section s, ScannerConfig& c) {
+  c.working_distance_mm = s.real("working_distance_mm", 50, 5000);
+  c.range_min_mm = s.real("range_min_mm", 10, 5000);
+  c.range_max_mm = s.real("range_max_mm", 10, 10000);
+  if (c.range_max_mm <= c.range_min_mm) s.fail("range_max_mm", "must exceed range_min_mm (expected min < max)");
+  if (c.working_distance_mm < c.range_min_mm || c.working_distance_mm > c.range_max_mm) {
+    s.fail("working_distance_mm", "is outside range_min_mm..range_max_mm (expected it within the working range)");
+  }
+  c.fov_h_deg = s.real("fov_h_deg", 1, 170);
+  c.fov_v_deg = s.real("fov_v_deg", 1, 170);
+  c.trigger_timeout_ms = s.int32("trigger_timeout_ms", 10, 60000);
+  s.finish();
+}
+
+void load_cutting(Section s, CuttingConfig& c) {
+  c.neck_ratio = s.real("neck_ratio", 0.0, 1.0);
+  c.ratios = s.reals<5>("ratios", 0.0, 1.0);
+  for (std::size_t i = 1; i < 5; ++i) {
+    if (c.ratios[i] <= c.ratios[i - 1]) s.fail("ratios", "are not increasing (expected cuts 3..7 from low to high)");
+  }
+  c.slab_mm = s.real("slab_mm", 0.1, 50);
+  c.waypoint_spacing_mm = s.real("waypoint_spacing_mm", 1, 200);
+  c.cut_depth_mm = s.real("cut_depth_mm", 0, 200);
+  c.clearance_mm = s.real("clearance_mm", 0, 1000);
+  const auto order = s.integer_list("order", 1, 7, 7, 7);
+  std::array<bool, 8> seen{};
+  for (std::size_t i = 0; i < 7; ++i) {
+    const auto k = static_cast<std::size_t>(order[i]);
+    if (seen[k]) s.fail("order", "lists cut " + std::to_string(k) + " twice (expected each of 1..7 once)");
+    seen[k] = true;
+    c.order[i] = static_cast<int>(k);
+  }
+  c.start_side = s.choice("start_side", {"low_y", "high_y"}) == 0 ? StartSide::LowY : StartSide::HighY;
+  c.centre_radius_mm = s.real("centre_radius_mm", 1, 1000);
+  c.voxel_mm = s.real("voxel_mm", 0, 50);
+  c.outlier_k = s.int32("outlier_k", 1, 64);
+  c.outlier_std = s.real("outlier_std", 0.1, 10);
+  c.min_slab_points = s.int32("min_slab_points", 2, 100000);
+  c.height_min_mm = s.real("height_min_mm", 1, 5000);
+  c.height_max_mm = s.real("height_max_mm", 1, 5000);
+  if (c.height_max_mm <= c.height_min_mm) s.fail("height_max_mm", "must exceed height_min_mm (expected min < max)");
+  c.width_min_mm = s.real("width_min_mm", 1, 5000);
+  c.width_max_mm = s.real("width_max_mm", 1, 5000);
+  if (c.width_max_mm <= c.width_min_mm) s.fail("width_max_mm", "must exceed width_min_mm (expected min < max)");
+  c.facing_max_deg = s.real("facing_max_deg", 0, 90);
+  s.finish();
+}
+
+void load_cutter(Section s, CutterConfig& c) {
+  c.tool = s.pose("tool");
+  c.steriliser_dwell_s = s.real("steriliser_dwell_s", 0, 600);
+  c.spin_up_ms = s.int32("spin_up_ms", 0, 10000);
+  s.finish();
+}
+
+void load_crop_boxes(Section& root, std::vector<CropBox>& out) {
+  out.clear();
+  if (!root.has("crop_boxes")) {
+    root.fail("crop_boxes", "missing key (expected crop_boxes = [] or [[crop_boxes]] tables)");
+  }
+  // An empty inline array is allowed: a cell without fixture in view.
+  for (auto& b : root.tables("crop_boxes", 0, 64)) {
+    CropBox box;
+    box.name = b.string("name");
+    const auto mn = b.reals<3>("min_mm", -1e5, 1e5);
+    const auto mx = b.reals<3>("max_mm", -1e5, 1e5);
+    box.min = Vec3(mn[0], mn[1], mn[2]);
+    box.max = Vec3(mx[0], mx[1], mx[2]);
+    if ((box.max.array() <= box.min.array()).any()) b.fail("max_mm", "is not above min_mm on every axis (expected min < max)");
+    b.finish();
+    out.push_back(box);
+  }
+}
+
+void load_carcass_id(Section s, CarcassIdConfig& c) {
+  c.source = s.choice("source", {"counter", "register"}) == 0 ? CarcassIdSource::Counter : CarcassIdSource::Register;
+  c.register_address = s.address("register_address");
+  c.first = s.int32("first", 0, 1'000'000'000);
+  s.finish();
+}
+
+}  // namespace ovicut::config::detail

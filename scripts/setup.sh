@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs what ovicut needs from Debian 12 packages, idempotently.
+# Usage: setup.sh [build|test]   (test adds the test tools: mbpoll, qemu, ...)
+set -euo pipefail
+what=${1:-build}
+
+build_pkgs=(build-essential cmake ninja-build pkg-config git
+  libeigen3-dev libnanoflann-dev libmodbus-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev)
+# mbpoll: a standard Modbus client against the valve-terminal simulator;
+# qemu/busybox/cpio: the kernel CAN tests in a Debian kernel under qemu;
+# clang + libclang-rt: sanitizer runtime alternatives and clang-tidy.
+test_pkgs=(mbpoll qemu-system-x86 busybox-static cpio kmod xz-utils zstd)
+
+pkgs=("${build_pkgs[@]}")
+[ "$what" = test ] && pkgs+=("${test_pkgs[@]}")
+
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  if [ "$(id -u)" != 0 ]; then
+    echo "setup: need root to install: ${missing[*]}" >&2
+    exit 1
+  fi
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+echo "setup: all packages present"

@@ -1,0 +1,97 @@
+// Table-driven refusals: each case edits the shipped simulator configuration
+// and expects one line `FILE:LINE: KEY: what (expected ...)` naming the line
+// and the key.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "config/loader.hpp"
+
+namespace {
+
+struct Case {
+  const char* name;
+  const char* find;     // a unique line of the shipped file ("" for append)
+  const char* replace;  // what it becomes (may be several lines, or empty to delete)
+  const char* key;      // the key the message must name ("" for a TOML syntax error)
+  const char* what;     // a fragment the message must contain
+  int line_offset;      // the error's line relative to the edited line; -1000: the section's header line
+  const char* header;   // with line_offset -1000: the header line to find
+};
+
+const std::vector<Case> kCases = {
+    {"unknown key", "pulse_ms = 200", "pulse_ms = 200\npulse_mss = 200", "valve_terminal.pulse_mss", "unknown key", 1, ""},
+    {"missing key", "unit_id = 1", "", "valve_terminal.unit_id", "missing key", -1000, "[valve_terminal]"},
+    {"wrong type string", "pulse_ms = 200", "pulse_ms = \"200\"", "valve_terminal.pulse_ms", "is a string", 0, ""},
+    {"wrong type bool", "min_clamp_pressure_kpa = 400", "min_clamp_pressure_kpa = true", "valve_terminal.min_clamp_pressure_kpa", "is a boolean", 0, ""},
+    {"out of range", "pulse_ms = 200", "pulse_ms = 5", "valve_terminal.pulse_ms", "out of range (expected 20..2000)", 0, ""},
+    {"negative timeout", "stroke_timeout_ms = 1500", "stroke_timeout_ms = -1500", "valve_terminal.stroke_timeout_ms", "out of range", 0, ""},
+    {"float where integer", "poll_period_ms = 10", "poll_period_ms = 10.5", "valve_terminal.poll_period_ms", "expected an integer", 0, ""},
+    {"bad modbus address", "clamp1_close = 0", "clamp1_close = 70000", "valve_terminal.map.coils.clamp1_close", "out of range (expected 0..65535)", 0, ""},
+    {"negative modbus address", "carcass_present = 4", "carcass_present = -4", "valve_terminal.map.discrete_inputs.carcass_present", "out of range", 0, ""},
+    {"modbus address twice", "clamp1_open = 1\nclamp2_close = 2", "clamp1_open = 0\nclamp2_close = 2", "valve_terminal.map.coils.clamp1_open", "used twice", 0, ""},
+    {"unit id broadcast", "unit_id = 1", "unit_id = 0", "valve_terminal.unit_id", "out of range (expected 1..247)", 0, ""},
+    {"transport unknown", "transport = \"tcp\"", "transport = \"ethercat\"", "valve_terminal.transport", "expected one of \"tcp\", \"rtu\"", 0, ""},
+    {"timeout below pulse", "stroke_timeout_ms = 1500", "stroke_timeout_ms = 150", "valve_terminal.stroke_timeout_ms", "must exceed pulse_ms", 0, ""},
+    {"duplicate key", "settle_ms = 1000", "settle_ms = 1000\nsettle_ms = 900", "", "", 1, ""},
+    {"malformed toml", "poll_period_ms = 10", "poll_period_ms = ", "", "", 0, ""},
+    {"unclosed array", "ratios = [0.30, 0.50, 0.60, 0.67, 0.77]", "ratios = [0.30, 0.50, 0.60", "", "", 1, ""},
+    {"ratios not increasing", "ratios = [0.30, 0.50, 0.60, 0.67, 0.77]", "ratios = [0.30, 0.60, 0.50, 0.67, 0.77]", "cutting.ratios", "not increasing", 0, ""},
+    {"ratios wrong count", "ratios = [0.30, 0.50, 0.60, 0.67, 0.77]", "ratios = [0.30, 0.50, 0.60, 0.67]", "cutting.ratios", "has 4 elements (expected 5", 0, ""},
+    {"cut order twice", "order = [1, 2, 3, 4, 5, 6, 7]", "order = [1, 2, 3, 4, 5, 6, 6]", "cutting.order", "twice", 0, ""},
+    {"start side", "start_side = \"low_y\"", "start_side = \"left\"", "cutting.start_side", "expected one of", 0, ""},
+    {"heartbeat timeout too short", "heartbeat_timeout_ms = 500\nack_timeout_ms = 200\ncommand_retries = 2\n\n[cut_link]",
+     "heartbeat_timeout_ms = 150\nack_timeout_ms = 200\ncommand_retries = 2\n\n[cut_link]", "scan_link.heartbeat_timeout_ms", "must exceed twice", 0, ""},
+    {"quaternion not unit", "quaternion = [1, 0, 0, 0] }", "quaternion = [0.9, 0, 0, 0] }", "cutter.tool.quaternion", "not 1", 0, ""},
+    {"park outside limits", "park_deg = [0, -30, 30, 0, 30, 0]\nspeed_mm_s = 500", "park_deg = [0, -120, 30, 0, 30, 0]\nspeed_mm_s = 500", "scan_robot.park_deg", "outside the joint limits", 0, ""},
+    {"joint limits inverted", "min_deg = [-170, -65, -180, -300, -130, -360]", "min_deg = [-170, 95, -180, -300, -130, -360]", "cut_robot.limits.max_deg", "axis 2", 1, ""},
+    {"udp address", "udp_local = \"127.0.0.1:47001\"", "udp_local = \"127.0.0.1\"", "scan_link.udp_local", "not HOST:PORT", 0, ""},
+    {"unknown section", "[timing]", "[timingg]", "timingg", "unknown key", 0, ""},
+    {"missing section", "[timing]\ncontrol_period_ms = 4\n", "", "timing", "missing key", -1000, "# ovicut"},
+    {"control period zero", "control_period_ms = 4", "control_period_ms = 0", "timing.control_period_ms", "out of range (expected 1..100)", 0, ""},
+    {"capacity too small", "max_points_per_scan = 300000", "max_points_per_scan = 10", "capacity.max_points_per_scan", "out of range", 0, ""},
+    {"scan pose twice", "area = 1\nindex = 2\n", "area = 1\nindex = 1\n", "scan.poses[1].index", "given twice", 1, ""},
+    {"empty string", "model = \"ABB IRB 1600-10/1.45\"", "model = \"\"", "scan_robot.model", "is empty", 0, ""},
+    {"calibration poses mismatch", "cut_robot_poses_deg = []", "cut_robot_poses_deg = [[0, 0, 0, 0, 30, 0]]", "calibration.cut_robot_poses_deg", "one cutting-robot pose per", 0, ""},
+};
+
+int line_of(const std::string& text, std::size_t offset) {
+  int line = 1;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) line += text[i] == '\n' ? 1 : 0;
+  return line;
+}
+
+class ConfigRefusal : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ConfigRefusal, NamesLineAndKey) {
+  const Case& c = GetParam();
+  std::string text(ovicut::config::embedded_sim_toml());
+  const auto at = text.find(c.find);
+  ASSERT_NE(at, std::string::npos) << "case text not found: " << c.find;
+  ASSERT_EQ(text.find(c.find, at + 1), std::string::npos) << "case text not unique: " << c.find;
+  text.replace(at, std::string(c.find).size(), c.replace);
+  int line = line_of(text, at) + c.line_offset;
+  if (c.line_offset == -1000) line = line_of(text, text.find(c.header));
+  try {
+    (void)ovicut::config::load_string(text, "cell.toml");
+    FAIL() << c.name << ": accepted";
+  } catch (const ovicut::config::ConfigError& e) {
+    const std::string msg = e.what();
+    std::string prefix = "cell.toml:" + std::to_string(line) + ": ";
+    if (*c.key != '\0') prefix += std::string(c.key) + ": ";
+    EXPECT_EQ(msg.rfind(prefix, 0), 0u) << c.name << "\n  got:  " << msg << "\n  want: " << prefix << "...";
+    EXPECT_NE(msg.find(c.what), std::string::npos) << c.name << ": " << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line: " << msg;
+  }
+}
+
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
+  std::string n;
+  for (const char* p = info.param.name; *p != '\0'; ++p) n += (std::isalnum(static_cast<unsigned char>(*p)) != 0) ? *p : '_';
+  return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, ConfigRefusal, ::testing::ValuesIn(kCases), case_name);
+
+}  // namespace

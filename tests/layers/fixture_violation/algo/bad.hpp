@@ -1,0 +1,3 @@
+#pragma once
+// fixture: algo must not include a driver
+#include "drivers/clamp_bank/clamp_bank.hpp"

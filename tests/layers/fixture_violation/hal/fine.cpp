@@ -1,0 +1,2 @@
+// fixture: allowed include
+#include "algo/base/pose.hpp"
