@@ -6,7 +6,7 @@ namespace {
 std::atomic<bool> g_armed{false};
 std::atomic<std::size_t> g_count{0};
 std::atomic<std::size_t> g_bytes{0};
-void note(std::size_t n) {
+[[maybe_unused]] void note(std::size_t n) {
   if (g_armed.load(std::memory_order_relaxed)) {
     g_count.fetch_add(1, std::memory_order_relaxed);
     g_bytes.fetch_add(n, std::memory_order_relaxed);
