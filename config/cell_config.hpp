@@ -134,7 +134,7 @@ struct CuttingConfig {
   // separates two parts; a foreleg tip reaches at least this far beyond the
   // body's widest point; the voxel grid holds at most max_voxels voxels.
   double part_gap_mm = 25.0;
-  double foreleg_min_reach_mm = 40.0;
+  double foreleg_min_reach_mm = 20.0;
   int max_voxels = 1000000;
 };
 

@@ -37,6 +37,7 @@ void load_sim(Section s, SimConfig& c) {
   c.stray_fraction = s.real("stray_fraction", 0, 0.5);
   c.hole_fraction = s.real("hole_fraction", 0, 0.5);
   c.point_spacing_mm = s.real("point_spacing_mm", 0.1, 50);
+  c.scanner_max_incidence_deg = s.real("scanner_max_incidence_deg", 0, 90);
   c.time_scale = s.real("time_scale", 1, 1e6);
   c.calibration_samples = s.int32("calibration_samples", 10, 512);
   c.robot_speed_deg_s = s.real("robot_speed_deg_s", 1, 1000);

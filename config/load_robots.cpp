@@ -21,6 +21,9 @@ void load_robot_link(Section s, RobotLinkConfig& l) {
     if (colon == std::string::npos || colon == 0 || colon + 1 == v.size()) s.fail(k, "\"" + v + "\" is not HOST:PORT (expected e.g. \"127.0.0.1:47001\")");
   }
   l.node_id = s.int32("node_id", 1, 15);
+  l.frame_base_id = s.int32("frame_base_id", 0, 0x780);  // base + 0x7F must fit 11 bits
+  l.path_frames_per_step = s.int32("path_frames_per_step", 1, 1000);
+  l.rx_frames_per_step = s.int32("rx_frames_per_step", 1, 4096);
   l.heartbeat_period_ms = s.int32("heartbeat_period_ms", 10, 1000);
   l.heartbeat_timeout_ms = s.int32("heartbeat_timeout_ms", 20, 10000);
   if (l.heartbeat_timeout_ms <= 2 * l.heartbeat_period_ms) {

@@ -72,6 +72,8 @@ void load_valve_terminal(Section s, ValveTerminalConfig& v) {
   v.response_timeout_ms = s.int32("response_timeout_ms", 1, 10000);
   v.poll_period_ms = s.int32("poll_period_ms", 1, 1000);
   v.heartbeat_period_ms = s.int32("heartbeat_period_ms", 1, 100);
+  v.stale_ms = s.int32("stale_ms", 1, 10000);
+  if (v.stale_ms <= v.poll_period_ms) s.fail("stale_ms", "must exceed poll_period_ms (expected inputs to go stale only after a missed poll)");
   v.reconnect_min_ms = s.int32("reconnect_min_ms", 1, 60000);
   v.reconnect_max_ms = s.int32("reconnect_max_ms", 1, 600000);
   if (v.reconnect_max_ms < v.reconnect_min_ms) s.fail("reconnect_max_ms", "is below reconnect_min_ms (expected max >= min)");

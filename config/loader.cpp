@@ -47,7 +47,8 @@ CellConfig load_string(std::string_view text, const std::string& source) {
                                          std::to_string(c.capacity.max_calibration_samples) + ")");
   }
   if (c.scan_link.transport == c.cut_link.transport && c.scan_link.transport == LinkTransport::Can &&
-      c.scan_link.can_interface == c.cut_link.can_interface && c.scan_link.node_id == c.cut_link.node_id) {
+      c.scan_link.can_interface == c.cut_link.can_interface && c.scan_link.node_id == c.cut_link.node_id &&
+      c.scan_link.frame_base_id == c.cut_link.frame_base_id) {
     Section cut = s.table("cut_link");
     cut.fail("node_id", "equals scan_link.node_id on the same CAN interface (expected distinct node ids)");
   }

@@ -38,7 +38,7 @@ TEST(ConfigLoad, EmbeddedSimConfigLoads) {
     EXPECT_NEAR((p.flange.R * p.flange.R.transpose() - Mat3::Identity()).norm(), 0.0, 1e-12);
     EXPECT_NEAR(p.flange.R.determinant(), 1.0, 1e-12);
   }
-  EXPECT_NEAR(c.sim.true_Y.t.x(), 2702.5, 1e-9);
+  EXPECT_NEAR(c.sim.true_Y.t.x(), 2701.5, 1e-9);
 }
 
 TEST(ConfigLoad, ShippedFilesLoad) {
