@@ -43,7 +43,7 @@ const std::vector<Case> kCases = {
     {"start side", "start_side = \"low_y\"", "start_side = \"left\"", "cutting.start_side", "expected one of", 0, ""},
     {"heartbeat timeout too short", "heartbeat_timeout_ms = 500\nack_timeout_ms = 200\ncommand_retries = 2\n\n[cut_link]",
      "heartbeat_timeout_ms = 150\nack_timeout_ms = 200\ncommand_retries = 2\n\n[cut_link]", "scan_link.heartbeat_timeout_ms", "must exceed twice", 0, ""},
-    {"quaternion not unit", "quaternion = [1, 0, 0, 0] }", "quaternion = [0.9, 0, 0, 0] }", "cutter.tool.quaternion", "not 1", 0, ""},
+    {"quaternion not unit", "quaternion = [0, 1, 0, 0] }", "quaternion = [0, 0.9, 0, 0] }", "cutter.tool.quaternion", "not 1", 0, ""},
     {"park outside limits", "park_deg = [0, -30, 30, 0, 30, 0]\nspeed_mm_s = 500", "park_deg = [0, -120, 30, 0, 30, 0]\nspeed_mm_s = 500", "scan_robot.park_deg", "outside the joint limits", 0, ""},
     {"joint limits inverted", "min_deg = [-170, -65, -180, -300, -130, -360]", "min_deg = [-170, 95, -180, -300, -130, -360]", "cut_robot.limits.max_deg", "axis 2", 1, ""},
     {"udp address", "udp_local = \"127.0.0.1:47001\"", "udp_local = \"127.0.0.1\"", "scan_link.udp_local", "not HOST:PORT", 0, ""},

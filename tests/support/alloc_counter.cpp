@@ -6,8 +6,9 @@ namespace {
 std::atomic<bool> g_armed{false};
 std::atomic<std::size_t> g_count{0};
 std::atomic<std::size_t> g_bytes{0};
+thread_local bool t_armed = false;
 [[maybe_unused]] void note(std::size_t n) {
-  if (g_armed.load(std::memory_order_relaxed)) {
+  if (g_armed.load(std::memory_order_relaxed) || t_armed) {
     g_count.fetch_add(1, std::memory_order_relaxed);
     g_bytes.fetch_add(n, std::memory_order_relaxed);
   }
@@ -47,6 +48,8 @@ bool AllocCounter::available() {
 }
 void AllocCounter::arm() { g_armed.store(true); }
 void AllocCounter::disarm() { g_armed.store(false); }
+void AllocCounter::arm_this_thread() { t_armed = true; }
+void AllocCounter::disarm_this_thread() { t_armed = false; }
 std::size_t AllocCounter::allocations() { return g_count.load(); }
 std::size_t AllocCounter::bytes() { return g_bytes.load(); }
 void AllocCounter::reset() {

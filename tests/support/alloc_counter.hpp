@@ -14,6 +14,10 @@ struct AllocCounter {
   // Counting is per process and only while armed, so set-up can allocate freely.
   static void arm();
   static void disarm();
+  // Counts only the calling thread's allocations while armed (the control
+  // cycle's, not those of the I/O, render or planner threads beside it).
+  static void arm_this_thread();
+  static void disarm_this_thread();
   static std::size_t allocations();  // malloc/calloc/realloc calls while armed
   static std::size_t bytes();        // bytes requested while armed
   static void reset();

@@ -1,0 +1,182 @@
+#include "algo/plan/contour.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "algo/plan/resample.hpp"
+
+namespace ovicut::plan {
+
+void ContourTracer::reserve(std::size_t max_slab_points, std::size_t max_nodes, std::size_t max_out) {
+  tmp_.reserve(max_out);
+  sampled_.reserve(max_out);
+  keys_.reserve(max_slab_points);
+  nodes_.reserve(max_nodes);
+  members_.reserve(max_nodes);
+  chain_.reserve(max_nodes);
+  stack_.reserve(max_nodes);
+  cost_.resize(max_nodes);
+  len_.resize(max_nodes);
+  prev_.resize(max_nodes);
+  done_.resize(max_nodes);
+  poly_.reserve(max_nodes);
+  part_list_.reserve(max_nodes);
+}
+
+// Dijkstra over `members` from src, link cost = squared length (links only
+// below the gap); len_ = Euclidean length along the chosen chain.
+void ContourTracer::dijkstra(std::size_t src, const std::vector<std::uint32_t>& members, double gap2) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  for (std::uint32_t m : members) {
+    cost_[m] = inf;
+    len_[m] = 0;
+    prev_[m] = std::numeric_limits<std::uint32_t>::max();
+    done_[m] = 0;
+  }
+  cost_[src] = 0;
+  for (std::size_t it = 0; it < members.size(); ++it) {
+    std::uint32_t u = std::numeric_limits<std::uint32_t>::max();
+    double best = inf;
+    for (std::uint32_t m : members)
+      if (!done_[m] && cost_[m] < best) best = cost_[m], u = m;
+    if (u == std::numeric_limits<std::uint32_t>::max()) break;
+    done_[u] = 1;
+    for (std::uint32_t v : members) {
+      if (done_[v]) continue;
+      const double d2 = (nodes_[v].xy - nodes_[u].xy).squaredNorm();
+      if (d2 > gap2) continue;
+      if (cost_[u] + d2 < cost_[v]) {
+        cost_[v] = cost_[u] + d2;
+        len_[v] = len_[u] + std::sqrt(d2);
+        prev_[v] = u;
+      }
+    }
+  }
+}
+
+ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const ContourParams& prm,
+                                   std::vector<ContourPoint>& out, int& parts) {
+  out.clear();
+  parts = 0;
+  keys_.clear();
+  nodes_.clear();
+  part_list_.clear();
+  // 1. nodes: one per occupied node_mm cell.
+  const double inv = 1.0 / prm.node_mm;
+  for (std::size_t i = 0; i < slab.size() && keys_.size() < keys_.capacity(); ++i) {
+    const auto cx = static_cast<std::int64_t>(std::floor(slab[i].x() * inv)) + (1 << 20);
+    const auto cy = static_cast<std::int64_t>(std::floor(slab[i].y() * inv)) + (1 << 20);
+    keys_.push_back({(cx << 22) | cy, static_cast<std::uint32_t>(i)});
+  }
+  std::sort(keys_.begin(), keys_.end(), [](const Key& a, const Key& b) { return a.key < b.key; });
+  for (std::size_t i = 0; i < keys_.size();) {
+    std::size_t j = i;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    while (j < keys_.size() && keys_[j].key == keys_[i].key) {
+      sum += slab[keys_[j].idx].head<2>().cast<double>();
+      ++j;
+    }
+    if (nodes_.size() == nodes_.capacity()) return ContourStatus::Full;
+    nodes_.push_back({sum / static_cast<double>(j - i), -1});
+    i = j;
+  }
+  if (nodes_.empty()) return ContourStatus::NoPath;
+  // 2. components (flood fill, links shorter than the gap).
+  const double gap2 = prm.part_gap_mm * prm.part_gap_mm;
+  int ncomp = 0;
+  for (std::size_t s = 0; s < nodes_.size(); ++s) {
+    if (nodes_[s].comp >= 0) continue;
+    stack_.clear();
+    stack_.push_back(static_cast<std::uint32_t>(s));
+    nodes_[s].comp = ncomp;
+    while (!stack_.empty()) {
+      const std::uint32_t u = stack_.back();
+      stack_.pop_back();
+      for (std::size_t v = 0; v < nodes_.size(); ++v)
+        if (nodes_[v].comp < 0 && (nodes_[v].xy - nodes_[u].xy).squaredNorm() <= gap2) {
+          nodes_[v].comp = ncomp;
+          stack_.push_back(static_cast<std::uint32_t>(v));
+        }
+    }
+    ++ncomp;
+  }
+  // 3.-5. per component: diameter chain, smooth, orient, resample.
+  tmp_.clear();
+  std::vector<Eigen::Vector2d>& rs = poly_;
+  std::vector<Eigen::Vector2d>& sampled = sampled_;
+  for (int c = 0; c < ncomp; ++c) {
+    members_.clear();
+    for (std::size_t i = 0; i < nodes_.size(); ++i)
+      if (nodes_[i].comp == c) members_.push_back(static_cast<std::uint32_t>(i));
+    if (members_.size() < 2) continue;
+    dijkstra(members_[0], members_, gap2);
+    std::uint32_t a = members_[0];
+    for (std::uint32_t m : members_)
+      if (len_[m] > len_[a]) a = m;
+    dijkstra(a, members_, gap2);
+    std::uint32_t b = a;
+    for (std::uint32_t m : members_)
+      if (len_[m] > len_[b]) b = m;
+    if (len_[b] < prm.min_part_length_mm) continue;
+    chain_.clear();
+    for (std::uint32_t u = b; u != std::numeric_limits<std::uint32_t>::max(); u = prev_[u]) chain_.push_back(u);
+    // chain_ runs b..a; orient low-y end first.
+    if (nodes_[chain_.front()].xy.y() > nodes_[chain_.back()].xy.y()) std::reverse(chain_.begin(), chain_.end());
+    // A link longer than 3 cells is a gap in the surface: the chain is split
+    // there and each piece resampled on its own (no waypoint in the gap).
+    const double jump2 = 9.0 * prm.node_mm * prm.node_mm;
+    std::size_t p0 = 0;
+    while (p0 < chain_.size()) {
+      std::size_t p1 = p0 + 1;
+      while (p1 < chain_.size() && (nodes_[chain_[p1]].xy - nodes_[chain_[p1 - 1]].xy).squaredNorm() <= jump2) ++p1;
+      rs.clear();
+      for (std::size_t i = p0; i < p1; ++i) {
+        if (i == p0 || i + 1 == p1) {
+          rs.push_back(nodes_[chain_[i]].xy);
+        } else {
+          rs.push_back((nodes_[chain_[i - 1]].xy + nodes_[chain_[i]].xy + nodes_[chain_[i + 1]].xy) / 3.0);
+        }
+      }
+      double piece_len = 0;
+      for (std::size_t i = 1; i < rs.size(); ++i) piece_len += (rs[i] - rs[i - 1]).norm();
+      p0 = p1;
+      if (piece_len < prm.min_part_length_mm) continue;
+      sampled.clear();
+      if (!resample_polyline<Eigen::Vector2d>(rs, prm.spacing_mm, sampled)) return ContourStatus::Full;
+      // inward normal: z x tangent, sign chosen so the outward side faces the scanners.
+      const std::size_t first = tmp_.size();
+      double facing_score = 0;
+      for (std::size_t i = 0; i < sampled.size(); ++i) {
+        const Eigen::Vector2d t = sampled[std::min(i + 1, sampled.size() - 1)] - sampled[i == 0 ? 0 : i - 1];
+        Eigen::Vector2d n(-t.y(), t.x());
+        const double nn = n.norm();
+        n = nn > 0 ? Eigen::Vector2d(n / nn) : Eigen::Vector2d(-prm.facing);
+        facing_score += (-n).dot(prm.facing);
+        if (tmp_.size() == tmp_.capacity()) return ContourStatus::Full;
+        tmp_.push_back({Eigen::Vector3d(sampled[i].x(), sampled[i].y(), prm.z0), n, 0});
+      }
+      if (facing_score < 0)
+        for (std::size_t i = first; i < tmp_.size(); ++i) tmp_[i].inward = -tmp_[i].inward;
+      if (part_list_.size() == part_list_.capacity()) return ContourStatus::Full;
+      part_list_.push_back({first, tmp_.size() - first, tmp_[first].p.y()});
+    }
+  }
+  if (part_list_.empty()) return ContourStatus::NoPath;
+  std::sort(part_list_.begin(), part_list_.end(),
+            [&](const Part& l, const Part& r) { return prm.start_low_y ? l.y_start < r.y_start : l.y_start > r.y_start; });
+  for (std::size_t k = 0; k < part_list_.size(); ++k) {
+    const Part& pt = part_list_[k];
+    for (std::size_t i = 0; i < pt.count; ++i) {
+      const std::size_t src = prm.start_low_y ? pt.first + i : pt.first + pt.count - 1 - i;
+      if (out.size() == out.capacity()) return ContourStatus::Full;
+      ContourPoint cp = tmp_[src];
+      cp.part = static_cast<int>(k);
+      out.push_back(cp);
+    }
+  }
+  parts = static_cast<int>(part_list_.size());
+  return ContourStatus::Ok;
+}
+
+}  // namespace ovicut::plan

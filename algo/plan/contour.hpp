@@ -1,0 +1,93 @@
+#pragma once
+// A horizontal cut's path: the carcass surface where it meets the plane
+// z = z0, followed along the contour (cutting-scheme.md "The seven cuts").
+//
+// 1. The slab points (|z - z0| <= slab_mm) are binned into 2-D cells of
+//    node_mm; each occupied cell becomes a node at the mean (x, y) of its
+//    points. This thins the slab's thickness to one node per cell.
+// 2. Nodes closer than part_gap_mm are linked. Connected components are the
+//    separate parts (the two hind legs at cut 7); only a gap longer than
+//    part_gap_mm separates parts.
+// 3. In each part the path is the shortest chain between its two ends, with
+//    links weighted by their squared length, so the chain takes the small
+//    steps along the contour rather than chords across a curl: the ends are
+//    found by two farthest-node searches (the graph's diameter). This follows
+//    a flank that curls back (y not monotonic) and needs no star shape.
+//    A link in the chain longer than 3 cells is a gap in the surface (the
+//    crotch between the hind legs, say): the chain is split there into
+//    pieces, each its own part, so no waypoint is placed in the gap.
+// 4. The chain is smoothed (3-node moving average, ends kept) and oriented
+//    from its low-y end to its high-y end (or the reverse, start_low_y =
+//    false); parts are covered in turn, the low-y part first.
+// 5. Each part is resampled by arc length every spacing_mm, both ends kept.
+//
+// The output points lie in the plane (z = z0). inward[i] is the unit
+// horizontal normal of the path, pointing into the carcass (chosen per part
+// so that the outward normal faces `facing`, the direction toward the
+// scanners, on average: a part the scanners saw faces them).
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "algo/cloud/point_cloud.hpp"
+
+namespace ovicut::plan {
+
+struct ContourParams {
+  double z0 = 0;
+  double spacing_mm = 10;
+  double part_gap_mm = 25;
+  double node_mm = 4;
+  double min_part_length_mm = 30;  // shorter parts (stray islands) are dropped
+  bool start_low_y = true;
+  Eigen::Vector2d facing = Eigen::Vector2d::UnitX();
+};
+
+struct ContourPoint {
+  Eigen::Vector3d p;
+  Eigen::Vector2d inward;
+  int part;
+};
+
+enum class ContourStatus { Ok, NoPath, Full };
+
+class ContourTracer {
+ public:
+  // Reserves for up to max_slab_points slab points, max_nodes nodes and
+  // max_out path points.
+  void reserve(std::size_t max_slab_points, std::size_t max_nodes, std::size_t max_out);
+  // Traces the path through `slab` (points already selected by the slab test)
+  // into out (cleared; at most out.capacity() points, else Full).
+  ContourStatus trace(std::span<const cloud::Point> slab, const ContourParams& prm,
+                      std::vector<ContourPoint>& out, int& parts);
+
+ private:
+  struct Node {
+    Eigen::Vector2d xy;
+    int comp;
+  };
+  struct Key {
+    std::int64_t key;
+    std::uint32_t idx;
+  };
+  void dijkstra(std::size_t src, const std::vector<std::uint32_t>& members, double gap2);
+  std::vector<Key> keys_;
+  std::vector<Node> nodes_;
+  std::vector<std::uint32_t> members_, chain_, stack_;
+  std::vector<double> cost_, len_;
+  std::vector<std::uint32_t> prev_;
+  std::vector<char> done_;
+  std::vector<Eigen::Vector2d> poly_;
+  struct Part {
+    std::size_t first, count;  // range in out
+    double y_start;
+  };
+  std::vector<Part> part_list_;
+  std::vector<ContourPoint> tmp_;
+  std::vector<Eigen::Vector2d> sampled_;
+};
+
+}  // namespace ovicut::plan

@@ -1,0 +1,61 @@
+#pragma once
+// The planner: from the merged scans (in a voxel grid, or an already
+// downsampled cloud) to a checked cut plan (cutting-scheme.md). Pipeline:
+//   centroids of the voxel grid -> outlier filter (density_filter.hpp)
+//   -> landmarks (landmarks.hpp) -> slabs at cuts 1, 3..7 -> contour paths
+//   (contour.hpp) -> size envelope (body width at cut 4, facing) -> cut 2 on
+//   the surface (surface_path.hpp) -> tool poses, approach, retract
+//   (tool_frame.hpp) -> transit via-points (transit.hpp) -> reachability
+//   (reachability.hpp).
+// All memory is reserved by the constructor from the capacities in
+// PlanParams; planning allocates nothing of its own afterwards (nanoflann
+// builds cut 2's small k-d tree with malloc, bounded by the band's capacity).
+// Not thread-safe; one Planner per planning thread. The returned Plan lives
+// in the Planner until the next call.
+#include <array>
+#include <span>
+#include <vector>
+
+#include "algo/base/expected.hpp"
+#include "algo/cloud/density_filter.hpp"
+#include "algo/cloud/point_cloud.hpp"
+#include "algo/cloud/voxel_grid.hpp"
+#include "algo/plan/contour.hpp"
+#include "algo/plan/plan_params.hpp"
+#include "algo/plan/plan_types.hpp"
+#include "algo/plan/surface_path.hpp"
+
+namespace ovicut::plan {
+
+class Planner {
+ public:
+  explicit Planner(const PlanParams& prm);
+
+  // Stage 1: voxel centroids (or a given downsampled cloud) -> outlier filter.
+  // Returns the number of points kept.
+  std::size_t prepare(const cloud::VoxelGrid& grid);
+  std::size_t prepare(std::span<const cloud::Point> voxels);
+  // Stage 2: landmarks, cuts, checks on the prepared cloud.
+  Expected<const Plan*, PlanError> plan(std::size_t points_in);
+
+  [[nodiscard]] std::span<const cloud::Point> filtered() const { return filtered_.points(); }
+  [[nodiscard]] std::span<const cloud::Point> voxels() const { return voxels_.points(); }
+  [[nodiscard]] const Plan& last() const { return plan_; }
+  [[nodiscard]] const PlanParams& params() const { return prm_; }
+
+ private:
+  Expected<void, PlanError> horizontal_cut(int id, double z, std::span<const cloud::Point> slab,
+                                           const Eigen::Vector2d& facing);
+  void finish_cut(Cut& cut);
+
+  PlanParams prm_;
+  cloud::PointCloud voxels_, filtered_;
+  cloud::DensityFilter filter_;
+  std::array<cloud::PointCloud, 6> slabs_;
+  ContourTracer tracer_;
+  std::vector<ContourPoint> contour_;
+  SurfacePath cut2_;
+  Plan plan_;
+};
+
+}  // namespace ovicut::plan

@@ -1,0 +1,89 @@
+// The residual model: SO(3) helpers, the Jacobian against finite
+// differences, the propagated covariance against Monte Carlo.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "algo/calib/residual_model.hpp"
+#include "test_util.hpp"
+
+namespace ovicut::calib {
+namespace {
+
+TEST(CalibSo3, ExpLogRoundTrip) {
+  std::mt19937_64 g(3);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int k = 0; k < 200; ++k) {
+    Vec3 w(U(g), U(g), U(g));
+    w *= (k % 4 == 0 ? 1e-9 : (k % 4 == 1 ? 3.1 / w.norm() : 1.0));
+    const Mat3 R = so3_exp(w);
+    EXPECT_NEAR((R.transpose() * R - Mat3::Identity()).norm(), 0, 1e-14);
+    EXPECT_NEAR(R.determinant(), 1, 1e-14);
+    EXPECT_NEAR((so3_log(R) - w).norm(), 0, 1e-9 * std::max(1.0, w.norm())) << k;
+  }
+}
+
+TEST(CalibSo3, JrInvIsInverseRightJacobian) {
+  const Vec3 t(0.3, -0.5, 0.9), d(1e-6, -2e-6, 0.5e-6);
+  const Vec3 lhs = so3_log(so3_exp(t) * so3_exp(d));
+  EXPECT_NEAR((lhs - (t + jr_inv(t) * d)).norm(), 0, 1e-11);
+}
+
+TEST(CalibResidual, JacobianMatchesFiniteDifferences) {
+  auto set = test::make_set(11, 12, 0.5, 1.0);
+  ASSERT_TRUE(set);
+  // Evaluate away from the solution so that the residual is not zero.
+  Vec18 off;
+  for (int k = 0; k < 18; ++k) off(k) = (k < 9 ? 0.02 : 3.0) * std::sin(1.0 + k);
+  const Estimate e = apply_step(set->truth, off);
+  for (std::size_t i = 0; i < set->measured.size(); ++i) {
+    Vec6 r;
+    Jac6x18 J;
+    sample_residual_jacobian(set->measured[i], e, r, J);
+    EXPECT_NEAR((r - sample_residual(set->measured[i], e)).norm(), 0, 1e-12);
+    for (int k = 0; k < 18; ++k) {
+      const double h = k < 9 ? 1e-6 : 1e-4;
+      Vec18 d = Vec18::Zero();
+      d(k) = h;
+      const Vec6 rp = sample_residual(set->measured[i], apply_step(e, d));
+      d(k) = -h;
+      const Vec6 rm = sample_residual(set->measured[i], apply_step(e, d));
+      const Vec6 fd = (rp - rm) / (2 * h);
+      EXPECT_NEAR((fd - J.col(k)).norm(), 0, 1e-6 * std::max(1.0, fd.norm())) << "sample " << i << " param " << k;
+    }
+  }
+}
+
+// The first-order covariance must match the spread of residuals of noisy
+// samples at the true X, Y, Z (the lever arms make it far from isotropic).
+TEST(CalibResidual, CovarianceMatchesMonteCarlo) {
+  auto set = test::make_set(5, 3, 0.0, 0.0);
+  ASSERT_TRUE(set);
+  NoiseModel nm{deg2rad(0.05), 0.1};
+  std::mt19937_64 g(9);
+  std::normal_distribution<double> N(0, 1);
+  auto noisy = [&](const Pose& p) {
+    return Pose{p.R * so3_exp(nm.rot_rad * Vec3(N(g), N(g), N(g))), p.t + nm.trans_mm * Vec3(N(g), N(g), N(g))};
+  };
+  for (std::size_t i = 0; i < set->exact.size(); ++i) {
+    const Mat6 pred = sample_covariance(set->exact[i], set->truth, nm);
+    Mat6 emp = Mat6::Zero();
+    const int M = 20000;
+    for (int k = 0; k < M; ++k) {
+      const Sample s{noisy(set->exact[i].A), noisy(set->exact[i].B), noisy(set->exact[i].C)};
+      const Vec6 r = sample_residual(s, set->truth);
+      emp += r * r.transpose();
+    }
+    emp /= M;
+    // Compare in whitened coordinates: L^-1 emp L^-T should be I (+- 3 % sampling error).
+    Eigen::LLT<Mat6> llt(pred);
+    Mat6 W = llt.matrixL().solve(emp);
+    W = llt.matrixL().solve(W.transpose()).transpose();
+    EXPECT_NEAR((W - Mat6::Identity()).cwiseAbs().maxCoeff(), 0, 0.06) << W;
+    // and the translation residual is dominated by the lever arm, not by 0.1 mm
+    EXPECT_GT(std::sqrt(pred(3, 3) + pred(4, 4) + pred(5, 5)), 0.3);
+  }
+}
+
+}  // namespace
+}  // namespace ovicut::calib

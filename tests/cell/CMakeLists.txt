@@ -1,0 +1,1 @@
+ovicut_test(cell_logic_test SOURCES packml_test.cpp interlocks_test.cpp LINKS ovicut_app LABELS unit)

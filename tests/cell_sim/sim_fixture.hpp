@@ -1,0 +1,50 @@
+#pragma once
+// Shared set-up of the hardware-in-the-loop tests: the shipped simulator
+// configuration, a scratch folder, and the journal read back.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "app/cli/sim_cell/sim_cell.hpp"
+#include "app/core/journal/journal_reader.hpp"
+#include "config/loader.hpp"
+
+namespace ovicut::test {
+
+inline std::string scratch_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ovicut-hil-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+inline std::vector<app::JournalRecord> read_records(const std::string& path, std::size_t* skipped = nullptr) {
+  std::vector<app::JournalRecord> out;
+  auto r = app::for_each_journal_record(path, [&](const app::JournalRecord& rec, std::size_t) { out.push_back(rec); });
+  EXPECT_TRUE(r.has_value()) << (r ? "" : r.error().what);
+  if (r && skipped != nullptr) *skipped = r->skipped;
+  return out;
+}
+
+// Every CarcassStart has its CarcassEnd, phases in between belong to it.
+inline void expect_complete_journal(const std::vector<app::JournalRecord>& recs) {
+  std::uint32_t open = 0;
+  int starts = 0, ends = 0;
+  for (const auto& r : recs) {
+    if (r.type == app::RecordType::CarcassStart) {
+      EXPECT_EQ(open, 0u) << "a carcass started before the last one ended";
+      open = r.carcass_id;
+      ++starts;
+    } else if (r.type == app::RecordType::CarcassEnd) {
+      EXPECT_EQ(r.carcass_id, open);
+      open = 0;
+      ++ends;
+    }
+  }
+  EXPECT_EQ(starts, ends);
+  EXPECT_EQ(open, 0u) << "the journal ends with a carcass still open";
+}
+
+}  // namespace ovicut::test

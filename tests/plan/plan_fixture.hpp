@@ -1,0 +1,33 @@
+#pragma once
+// Shared set-up of the planner's tests: the embedded sim configuration and
+// an in-memory merge of simulated scans (the same algo calls as ScanMerger,
+// without the files).
+#include "algo/cloud/merge.hpp"
+#include "algo/cloud/voxel_grid.hpp"
+#include "algo/plan/planner.hpp"
+#include "app/core/plan_files/plan_params_from_config.hpp"
+#include "config/loader.hpp"
+#include "sim/carcass/carcass_model.hpp"
+#include "sim/scanner/scan_set.hpp"
+
+namespace ovicut::test {
+
+inline const config::CellConfig& sim_config() {
+  static const config::CellConfig cfg = config::load_embedded_sim();
+  return cfg;
+}
+
+// Merges a ScanSet with the true X and Y of the sim into grid; returns points in.
+inline std::size_t merge_set(const config::CellConfig& cfg, const sim::ScanSet& set, cloud::VoxelGrid& grid) {
+  grid.clear();
+  cloud::MergeCounts counts;
+  cloud::CropSet crop;
+  app::crop_set_from_config(cfg, crop);
+  for (std::size_t i = 0; i < set.clouds.size(); ++i) {
+    const cloud::RigidF M = cloud::to_float(cloud::scan_to_base(cfg.sim.true_Y, set.flange[i], cfg.sim.true_X));
+    cloud::merge_scan(M, crop, set.clouds[i].points(), grid, counts);
+  }
+  return counts.in;
+}
+
+}  // namespace ovicut::test
