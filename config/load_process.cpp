@@ -13,24 +13,7 @@ void load_scan(Section s, ScanConfig& sc, std::size_t max_scans) {
     ScanPose sp;
     sp.area = p.int32("area", 1, 100);
     sp.index = p.int32("index", 1, 100);
-    // A pose table here is inline in the entry: position_mm + orientation.
-    const auto pos = p.reals<3>("position_mm", -1e5, 1e5);
-    const bool has_q = p.has("quaternion");
-    if (has_q == p.has("rpy_deg")) {
-      p.fail("rpy_deg", "give exactly one orientation (expected quaternion = [w, x, y, z] or rpy_deg = [roll, pitch, yaw])");
-    }
-    sp.flange.t = Vec3(pos[0], pos[1], pos[2]);
-    if (has_q) {
-      const auto q = p.reals<4>("quaternion", -1.0, 1.0);
-      const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-      if (std::abs(n - 1.0) > 1e-3) p.fail("quaternion", "is not a unit quaternion (expected norm 1 within 1e-3)");
-      sp.flange.R = Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-    } else {
-      const auto r = p.reals<3>("rpy_deg", -360.0, 360.0);
-      sp.flange.R = (Eigen::AngleAxisd(deg2rad(r[2]), Vec3::UnitZ()) * Eigen::AngleAxisd(deg2rad(r[1]), Vec3::UnitY()) *
-                     Eigen::AngleAxisd(deg2rad(r[0]), Vec3::UnitX()))
-                        .toRotationMatrix();
-    }
+    sp.flange = p.pose_fields();  // position_mm + orientation beside area and index
     for (const auto& q : sc.poses) {
       if (q.area == sp.area && q.index == sp.index) {
         p.fail("index", "area " + std::to_string(sp.area) + " index " + std::to_string(sp.index) +

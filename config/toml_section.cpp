@@ -209,27 +209,32 @@ std::vector<std::vector<double>> Section::real_rows(std::string_view key, double
 
 Pose Section::pose(std::string_view key) {
   Section s = table(key);
+  const Pose p = s.pose_fields();
+  s.finish();
+  return p;
+}
+
+Pose Section::pose_fields() {
   Pose p;
-  const auto pos = s.reals<3>("position_mm", -1e5, 1e5);
+  const auto pos = reals<3>("position_mm", -1e5, 1e5);
   p.t = Vec3(pos[0], pos[1], pos[2]);
-  const bool has_q = s.has("quaternion");
-  const bool has_rpy = s.has("rpy_deg");
+  const bool has_q = has("quaternion");
+  const bool has_rpy = has("rpy_deg");
   if (has_q == has_rpy) {
-    s.fail(has_q ? "rpy_deg" : "quaternion",
-           "give exactly one orientation (expected quaternion = [w, x, y, z] or rpy_deg = [roll, pitch, yaw])");
+    fail(has_q ? "rpy_deg" : "quaternion",
+         "give exactly one orientation (expected quaternion = [w, x, y, z] or rpy_deg = [roll, pitch, yaw])");
   }
   if (has_q) {
-    const auto q = s.reals<4>("quaternion", -1.0, 1.0);
+    const auto q = reals<4>("quaternion", -1.0, 1.0);
     const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    if (std::abs(norm - 1.0) > 1e-3) s.fail("quaternion", "norm " + fmt(norm) + " is not 1 (expected a unit quaternion within 1e-3)");
+    if (std::abs(norm - 1.0) > 1e-3) fail("quaternion", "norm " + fmt(norm) + " is not 1 (expected a unit quaternion within 1e-3)");
     p.R = Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
   } else {
-    const auto r = s.reals<3>("rpy_deg", -360.0, 360.0);
+    const auto r = reals<3>("rpy_deg", -360.0, 360.0);
     p.R = (Eigen::AngleAxisd(deg2rad(r[2]), Vec3::UnitZ()) * Eigen::AngleAxisd(deg2rad(r[1]), Vec3::UnitY()) *
            Eigen::AngleAxisd(deg2rad(r[0]), Vec3::UnitX()))
               .toRotationMatrix();
   }
-  s.finish();
   return p;
 }
 

@@ -49,6 +49,9 @@ class Section {
   // A pose: { position_mm = [x, y, z], and quaternion = [w, x, y, z] or
   // rpy_deg = [roll, pitch, yaw] } with R = Rz(yaw) Ry(pitch) Rx(roll).
   Pose pose(std::string_view key);
+  // The same pose keys read from this section itself, among its other keys
+  // (a scan pose entry); the caller finishes the section.
+  Pose pose_fields();
 
   [[nodiscard]] bool has(std::string_view key) const;
   Section table(std::string_view key);

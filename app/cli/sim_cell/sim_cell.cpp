@@ -1,5 +1,7 @@
 #include "app/cli/sim_cell/sim_cell.hpp"
 
+#include "app/cli/sim_cell/report_observer.hpp"
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -24,97 +26,6 @@
 #include "sim/valve_terminal/virtual_modbus_master.hpp"
 
 namespace ovicut::cli {
-namespace {
-
-constexpr const char* kRobotFaults[] = {"heartbeat_stops", "command_refused", "stop_mid_path", "fault_reported"};
-
-// Terminal progress and the report's carcass list.
-class ReportObserver final : public app::CellObserver {
- public:
-  explicit ReportObserver(bool progress) : progress_(progress) {}
-  void on_state(app::State, app::State to, hal::Nanos now) override {
-    if (progress_) std::fprintf(stderr, "[%8.2fs] state %s\n", hal::ns_to_s(now - t0), app::to_string(to));
-  }
-  void on_phase(app::Phase p, std::uint32_t carcass, int index, hal::Nanos now) override {
-    const char* step = app::cycle_step(p);
-    if (progress_ && (step != last_step_ || p == app::Phase::CutTransit)) {
-      if (p == app::Phase::CutTransit) {
-        std::fprintf(stderr, "[%8.2fs] carcass %u: cut %d\n", hal::ns_to_s(now - t0), carcass, index);
-      } else if (p != app::Phase::CutSpinUp && p != app::Phase::CutRun && p != app::Phase::CutSpinDown) {
-        std::fprintf(stderr, "[%8.2fs] carcass %u: %s\n", hal::ns_to_s(now - t0), carcass, step);
-      }
-    }
-    last_step_ = step;
-  }
-  void on_alarm(const app::Alarm& a, const char* rule) override {
-    if (progress_) {
-      std::fprintf(stderr, "[%8.2fs] ALARM %s%s%s: %s\n", hal::ns_to_s(a.time - t0), app::to_string(a.code),
-                   *rule != '\0' ? " " : "", rule, app::alarm_info(a.code).operator_text);
-    }
-  }
-  void on_carcass_start(std::uint32_t, hal::Nanos) override {}
-  void on_plan(std::uint32_t carcass, const app::PlanSummary& s, bool ok, const char* error) override {
-    if (!progress_) return;
-    if (ok) {
-      std::fprintf(stderr, "            carcass %u: plan: z_neck %.1f, z_foreleg %.1f, z_hindleg %.1f mm, %llu points, %.0f ms\n",
-                   carcass, s.z_neck, s.z_foreleg, s.z_hindleg, static_cast<unsigned long long>(s.points_used),
-                   s.plan_time_ms);
-    } else {
-      std::fprintf(stderr, "            carcass %u: plan refused: %s\n", carcass, error);
-    }
-  }
-  void on_cut_done(std::uint32_t, int, hal::Nanos) override {}
-  void on_carcass_end(const app::CarcassResult& r, hal::Nanos now) override {
-    results.push_back(r);
-    if (progress_) {
-      std::fprintf(stderr, "[%8.2fs] carcass %u %s: %d cuts, cycle %.1f s\n", hal::ns_to_s(now - t0), r.id,
-                   r.completed ? "completed" : "aborted", r.cuts_done, r.cycle_time_s);
-    }
-  }
-  std::vector<app::CarcassResult> results;
-  hal::Nanos t0 = 0;
-
- private:
-  bool progress_;
-  const char* last_step_ = "";
-};
-
-config::CellConfig prepared(config::CellConfig cfg) {
-  // Each robot link on its own endpoint pair of one virtual bus: distinct ids.
-  return cfg;
-}
-
-}  // namespace
-
-std::vector<std::string> sim_fault_names() {
-  std::vector<std::string> names;
-  for (const char* n : sim::fault_names()) names.emplace_back(n);
-  for (const char* r : kRobotFaults) {
-    names.emplace_back(std::string("scan_robot.") + r);
-    names.emplace_back(std::string("cut_robot.") + r);
-  }
-  names.emplace_back("scan_failed");
-  names.emplace_back("plan_rejected");
-  names.emplace_back("calibration_expired");
-  return names;
-}
-
-bool is_sim_fault(const std::string& name) {
-  for (const auto& n : sim_fault_names()) {
-    if (n == name) return true;
-  }
-  return false;
-}
-
-app::Phase default_fault_phase(const std::string& n) {
-  using app::Phase;
-  if (n == "clamp_stuck" || n == "limit_switch_stuck" || n == "calibration_expired") return Phase::None;
-  if (n == "both_switches_on" || n == "supply_loss" || n == "slow_responses" || n == "scan_failed") return Phase::ScanMove;
-  if (n == "carcass_absent" || n == "guard_open") return Phase::ScanSettle;
-  if (n == "plan_rejected") return Phase::ScanPark;
-  if (n.rfind("scan_robot.", 0) == 0) return Phase::ScanMove;
-  return Phase::CutRun;  // pressure_loss, connection_drop, estop, cutter_fault, cut_robot.*
-}
 
 struct SimCell::Impl {
   const config::CellConfig cfg;
@@ -143,7 +54,7 @@ struct SimCell::Impl {
   std::uint32_t recover_next_id = 0;
   Pose X, Y;
 
-  Impl(const config::CellConfig& c, const SimRunOptions& o) : cfg(prepared(c)), opt(o), report(o.progress) {}
+  Impl(const config::CellConfig& c, const SimRunOptions& o) : cfg(c), opt(o), report(o.progress) {}
 
   template <typename F>
   auto with_model(F&& f) {
