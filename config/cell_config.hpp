@@ -36,25 +36,25 @@ struct ModbusMap {
 
 struct ValveTerminalConfig {
   ModbusTransport transport = ModbusTransport::Tcp;
-  std::string host = "127.0.0.1";  // TCP
-  int port = 502;                  // TCP
+  std::string host = "127.0.0.1";            // TCP
+  int port = 502;                            // TCP
   std::string serial_device = "/dev/ttyS0";  // RTU
-  int baud = 115200;                          // RTU
-  char parity = 'N';                          // RTU: N, E or O
-  int data_bits = 8, stop_bits = 1;           // RTU
+  int baud = 115200;                         // RTU
+  char parity = 'N';                         // RTU: N, E or O
+  int data_bits = 8, stop_bits = 1;          // RTU
   int unit_id = 1;
   ModbusMap map;
-  int pulse_ms = 200;             // solenoid pulse length
-  int stroke_timeout_ms = 1500;   // from the start of the pulse to the limit switch
-  int settle_ms = 1000;           // closed switch to minimum pressure
+  int pulse_ms = 200;            // solenoid pulse length
+  int stroke_timeout_ms = 1500;  // from the start of the pulse to the limit switch
+  int settle_ms = 1000;          // closed switch to minimum pressure
   int min_clamp_pressure_kpa = 400;
   int min_supply_pressure_kpa = 450;
-  int response_timeout_ms = 50;   // per Modbus request
-  int poll_period_ms = 10;        // I/O thread exchange period
-  int heartbeat_period_ms = 50;   // holding register counter; the terminal's watchdog is 1 s
-  int reconnect_min_ms = 100;     // bounded back-off
+  int response_timeout_ms = 50;  // per Modbus request
+  int poll_period_ms = 10;       // I/O thread exchange period
+  int heartbeat_period_ms = 50;  // holding register counter; the terminal's watchdog is 1 s
+  int reconnect_min_ms = 100;    // bounded back-off
   int reconnect_max_ms = 2000;
-  int stale_ms = 100;             // inputs older than this read as invalid (terminal lost)
+  int stale_ms = 100;  // inputs older than this read as invalid (terminal lost)
 };
 
 // ---- robot links ------------------------------------------------------------
@@ -63,29 +63,29 @@ enum class LinkTransport { Can, Udp };
 
 struct RobotLinkConfig {
   LinkTransport transport = LinkTransport::Can;
-  std::string can_interface = "can0";    // transport can
+  std::string can_interface = "can0";     // transport can
   std::string udp_local = "127.0.0.1:0";  // transport udp: HOST:PORT
   std::string udp_remote = "127.0.0.1:0";
-  int node_id = 1;                        // 1..15, see docs/robot-link.md
+  int node_id = 1;  // 1..15, see docs/robot-link.md
   int heartbeat_period_ms = 100;
   int heartbeat_timeout_ms = 500;
   int ack_timeout_ms = 200;
   int command_retries = 2;
-  int frame_base_id = 0x100;       // 11-bit CAN id base; ids base..base+0x7F (docs/robot-link.md)
-  int path_frames_per_step = 32;   // path-download frames sent per control step
-  int rx_frames_per_step = 256;    // frames read per control step at most
+  int frame_base_id = 0x100;      // 11-bit CAN id base; ids base..base+0x7F (docs/robot-link.md)
+  int path_frames_per_step = 32;  // path-download frames sent per control step
+  int rx_frames_per_step = 256;   // frames read per control step at most
 };
 
 // ---- robots -------------------------------------------------------------------
 
 struct RobotModelConfig {
-  std::string model;          // e.g. "IRB 1600-10/1.45"
-  OpwParameters opw;          // offsets in rad
-  JointLimits limits;         // rad
-  Joints joint_speed{};       // rad/s, for motion-time estimates in the simulator
-  Joints park{};              // rad: the park joint position, in the safe zone
-  double speed_mm_s = 250;    // Cartesian speed for cut paths (RAPID speeddata)
-  int zone_mm = 1;            // RAPID zonedata between waypoints
+  std::string model;        // e.g. "IRB 1600-10/1.45"
+  OpwParameters opw;        // offsets in rad
+  JointLimits limits;       // rad
+  Joints joint_speed{};     // rad/s, for motion-time estimates in the simulator
+  Joints park{};            // rad: the park joint position, in the safe zone
+  double speed_mm_s = 250;  // Cartesian speed for cut paths (RAPID speeddata)
+  int zone_mm = 1;          // RAPID zonedata between waypoints
 };
 
 // ---- scanning -----------------------------------------------------------------
@@ -113,15 +113,15 @@ struct ScannerConfig {
 enum class StartSide { LowY, HighY };
 
 struct CuttingConfig {
-  double neck_ratio = 0.20;               // cut 1 between z_neck and z_foreleg
+  double neck_ratio = 0.20;                                    // cut 1 between z_neck and z_foreleg
   std::array<double, 5> ratios{0.30, 0.50, 0.60, 0.67, 0.77};  // cuts 3..7 between z_foreleg and z_hindleg
-  double slab_mm = 3.0;                   // half-width of the slab around a cut plane
+  double slab_mm = 3.0;                                        // half-width of the slab around a cut plane
   double waypoint_spacing_mm = 10.0;
   double cut_depth_mm = 0.0;
   double clearance_mm = 50.0;
   std::array<int, 7> order{1, 2, 3, 4, 5, 6, 7};
   StartSide start_side = StartSide::LowY;
-  double centre_radius_mm = 150.0;        // z_neck: lowest point within this of the centre line
+  double centre_radius_mm = 150.0;  // z_neck: lowest point within this of the centre line
   double voxel_mm = 2.0;
   int outlier_k = 16;
   double outlier_std = 2.0;
@@ -142,11 +142,11 @@ struct CuttingConfig {
 
 struct CalibrationConfig {
   std::string file = "calib.json";
-  std::string method = "robust";        // robust | paper
-  double noise_rot_deg = 0.05;          // pose-noise priors, per axis
+  std::string method = "robust";  // robust | paper
+  double noise_rot_deg = 0.05;    // pose-noise priors, per axis
   double noise_mm = 0.1;
   int max_age_days = 30;
-  double max_residual_rot_deg = 0.5;    // validity limits on the rms residuals
+  double max_residual_rot_deg = 0.5;  // validity limits on the rms residuals
   double max_residual_mm = 2.0;
   // the paper method's parameters (seed 2.2)
   std::array<double, 4> mu{1, 1, 1, 1};
@@ -162,9 +162,9 @@ struct CalibrationConfig {
 // ---- cutter -----------------------------------------------------------------------
 
 struct CutterConfig {
-  Pose tool;                   // {U} in {E2}
+  Pose tool;  // {U} in {E2}
   double steriliser_dwell_s = 8.0;
-  int spin_up_ms = 300;        // cutter running input expected within this
+  int spin_up_ms = 300;  // cutter running input expected within this
 };
 
 // ---- fixture, carcass id, capacities, timing -----------------------------------------
@@ -211,15 +211,15 @@ struct PathsConfig {
 
 struct SimConfig {
   std::uint64_t seed = 1;
-  Pose true_X;                   // {E1}->{S}: scanner on the scanning robot's flange
-  Pose true_Y;                   // {O1}->{O2}: base to base
-  Pose true_Z;                   // {E2}->{T}: calibration target on the cutting robot's flange
-  double scanner_noise_mm = 0.2;  // per point, along the ray
-  double stray_fraction = 0.002;  // points floating in front of the surface
-  double hole_fraction = 0.01;    // points dropped in patches
-  double point_spacing_mm = 2.0;  // scanner sampling on the carcass surface
+  Pose true_X;                              // {E1}->{S}: scanner on the scanning robot's flange
+  Pose true_Y;                              // {O1}->{O2}: base to base
+  Pose true_Z;                              // {E2}->{T}: calibration target on the cutting robot's flange
+  double scanner_noise_mm = 0.2;            // per point, along the ray
+  double stray_fraction = 0.002;            // points floating in front of the surface
+  double hole_fraction = 0.01;              // points dropped in patches
+  double point_spacing_mm = 2.0;            // scanner sampling on the carcass surface
   double scanner_max_incidence_deg = 80.0;  // surfaces seen more obliquely than this return no point
-  double time_scale = 50.0;       // simulated seconds per wall second without --realtime
+  double time_scale = 50.0;                 // simulated seconds per wall second without --realtime
   int calibration_samples = 30;
   double robot_speed_deg_s = 90;  // joint speed of the simulated robots
 };

@@ -94,7 +94,8 @@ void load_crop_boxes(Section& root, std::vector<CropBox>& out) {
     const auto mx = b.reals<3>("max_mm", -1e5, 1e5);
     box.min = Vec3(mn[0], mn[1], mn[2]);
     box.max = Vec3(mx[0], mx[1], mx[2]);
-    if ((box.max.array() <= box.min.array()).any()) b.fail("max_mm", "is not above min_mm on every axis (expected min < max)");
+    if ((box.max.array() <= box.min.array()).any())
+      b.fail("max_mm", "is not above min_mm on every axis (expected min < max)");
     b.finish();
     out.push_back(box);
   }

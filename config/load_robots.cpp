@@ -12,13 +12,15 @@ Joints joints_deg(Section& s, const char* key, double lo, double hi) {
 void load_robot_link(Section s, RobotLinkConfig& l) {
   l.transport = s.choice("transport", {"can", "udp"}) == 0 ? LinkTransport::Can : LinkTransport::Udp;
   l.can_interface = s.string("can_interface");
-  if (l.can_interface.size() >= 16) s.fail("can_interface", "is longer than 15 characters (expected a Linux interface name)");
+  if (l.can_interface.size() >= 16)
+    s.fail("can_interface", "is longer than 15 characters (expected a Linux interface name)");
   l.udp_local = s.string("udp_local");
   l.udp_remote = s.string("udp_remote");
   for (const char* k : {"udp_local", "udp_remote"}) {
     const std::string& v = (k[4] == 'l') ? l.udp_local : l.udp_remote;
     const auto colon = v.rfind(':');
-    if (colon == std::string::npos || colon == 0 || colon + 1 == v.size()) s.fail(k, "\"" + v + "\" is not HOST:PORT (expected e.g. \"127.0.0.1:47001\")");
+    if (colon == std::string::npos || colon == 0 || colon + 1 == v.size())
+      s.fail(k, "\"" + v + "\" is not HOST:PORT (expected e.g. \"127.0.0.1:47001\")");
   }
   l.node_id = s.int32("node_id", 1, 15);
   l.frame_base_id = s.int32("frame_base_id", 0, 0x780);  // base + 0x7F must fit 11 bits
@@ -27,7 +29,8 @@ void load_robot_link(Section s, RobotLinkConfig& l) {
   l.heartbeat_period_ms = s.int32("heartbeat_period_ms", 10, 1000);
   l.heartbeat_timeout_ms = s.int32("heartbeat_timeout_ms", 20, 10000);
   if (l.heartbeat_timeout_ms <= 2 * l.heartbeat_period_ms) {
-    s.fail("heartbeat_timeout_ms", "must exceed twice heartbeat_period_ms (expected a timeout that tolerates one lost heartbeat)");
+    s.fail("heartbeat_timeout_ms",
+           "must exceed twice heartbeat_period_ms (expected a timeout that tolerates one lost heartbeat)");
   }
   l.ack_timeout_ms = s.int32("ack_timeout_ms", 1, 10000);
   l.command_retries = s.int32("command_retries", 0, 10);
@@ -66,7 +69,8 @@ void load_robot_model(Section s, RobotModelConfig& r) {
   }
   r.joint_speed = joints_deg(s, "joint_speed_deg_s", 1, 1000);
   r.park = joints_deg(s, "park_deg", -720, 720);
-  if (!r.limits.contains(r.park)) s.fail("park_deg", "is outside the joint limits (expected a park position within [limits])");
+  if (!r.limits.contains(r.park))
+    s.fail("park_deg", "is outside the joint limits (expected a park position within [limits])");
   r.speed_mm_s = s.real("speed_mm_s", 1, 5000);
   r.zone_mm = s.int32("zone_mm", 0, 200);
   s.finish();

@@ -18,9 +18,9 @@ CellConfig load_string(std::string_view text, const std::string& source) {
   CellConfig c;
   c.source = source;
   Section s(root, "", source);
-  s.refuse_unknown({"name", "crop_boxes", "capacity", "timing", "valve_terminal", "safety", "scan_link",
-                    "cut_link", "scan_robot", "cut_robot", "scan", "scanner", "cutting", "calibration",
-                    "cutter", "carcass_id", "paths", "sim"});
+  s.refuse_unknown({"name", "crop_boxes", "capacity", "timing", "valve_terminal", "safety", "scan_link", "cut_link",
+                    "scan_robot", "cut_robot", "scan", "scanner", "cutting", "calibration", "cutter", "carcass_id",
+                    "paths", "sim"});
   c.name = s.string("name");
   // Capacities first: other sections are bounded by them.
   detail::load_capacity(s.table("capacity"), c.capacity);

@@ -10,13 +10,20 @@ namespace {
 
 std::string type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date or time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date or time";
   }
 }
 
@@ -44,17 +51,16 @@ void Section::fail_at(const toml::node* at, std::string_view key, const std::str
   throw ConfigError(*file_ + ":" + std::to_string(line) + ": " + full(key) + ": " + what);
 }
 
-void Section::fail(std::string_view key, const std::string& what) const {
-  fail_at(table_->get(key), key, what);
-}
+void Section::fail(std::string_view key, const std::string& what) const { fail_at(table_->get(key), key, what); }
 
 bool Section::has(std::string_view key) const { return table_->get(key) != nullptr; }
 
 const toml::node& Section::node(std::string_view key) {
   const toml::node* n = table_->get(key);
   if (n == nullptr) {
-    fail_at(nullptr, key, path_.empty() ? "missing key (expected it at the top level)"
-                                        : "missing key (expected it in [" + path_ + "])");
+    fail_at(
+        nullptr, key,
+        path_.empty() ? "missing key (expected it at the top level)" : "missing key (expected it in [" + path_ + "])");
   }
   seen_.emplace(key);
   return *n;
@@ -64,13 +70,13 @@ std::int64_t Section::integer(std::string_view key, std::int64_t lo, std::int64_
   const toml::node& n = node(key);
   const auto* v = n.as_integer();
   if (v == nullptr) {
-    fail_at(&n, key, "is " + type_name(n) + " (expected an integer in " + std::to_string(lo) +
-                         ".." + std::to_string(hi) + ")");
+    fail_at(&n, key,
+            "is " + type_name(n) + " (expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ")");
   }
   const std::int64_t x = v->get();
   if (x < lo || x > hi) {
-    fail_at(&n, key, std::to_string(x) + " is out of range (expected " + std::to_string(lo) +
-                         ".." + std::to_string(hi) + ")");
+    fail_at(&n, key,
+            std::to_string(x) + " is out of range (expected " + std::to_string(lo) + ".." + std::to_string(hi) + ")");
   }
   return x;
 }
@@ -124,8 +130,9 @@ std::vector<double> Section::real_list(std::string_view key, double lo, double h
                                        std::size_t max_n) {
   const toml::node& n = node(key);
   const auto* a = n.as_array();
-  const std::string want = (min_n == max_n ? std::to_string(min_n) : std::to_string(min_n) + ".." + std::to_string(max_n)) +
-                           " numbers in " + fmt(lo) + ".." + fmt(hi);
+  const std::string want =
+      (min_n == max_n ? std::to_string(min_n) : std::to_string(min_n) + ".." + std::to_string(max_n)) + " numbers in " +
+      fmt(lo) + ".." + fmt(hi);
   if (a == nullptr) fail_at(&n, key, "is " + type_name(n) + " (expected an array of " + want + ")");
   if (a->size() < min_n || a->size() > max_n) {
     fail_at(&n, key, "has " + std::to_string(a->size()) + " elements (expected " + want + ")");
@@ -153,8 +160,9 @@ std::vector<std::int64_t> Section::integer_list(std::string_view key, std::int64
                                                 std::size_t min_n, std::size_t max_n) {
   const toml::node& n = node(key);
   const auto* a = n.as_array();
-  const std::string want = (min_n == max_n ? std::to_string(min_n) : std::to_string(min_n) + ".." + std::to_string(max_n)) +
-                           " integers in " + std::to_string(lo) + ".." + std::to_string(hi);
+  const std::string want =
+      (min_n == max_n ? std::to_string(min_n) : std::to_string(min_n) + ".." + std::to_string(max_n)) +
+      " integers in " + std::to_string(lo) + ".." + std::to_string(hi);
   if (a == nullptr) fail_at(&n, key, "is " + type_name(n) + " (expected an array of " + want + ")");
   if (a->size() < min_n || a->size() > max_n) {
     fail_at(&n, key, "has " + std::to_string(a->size()) + " elements (expected " + want + ")");
@@ -163,29 +171,33 @@ std::vector<std::int64_t> Section::integer_list(std::string_view key, std::int64
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::node& e = *a->get(i);
     const auto* k = e.as_integer();
-    if (k == nullptr) fail_at(&e, key, "element " + std::to_string(i) + " is " + type_name(e) + " (expected " + want + ")");
+    if (k == nullptr)
+      fail_at(&e, key, "element " + std::to_string(i) + " is " + type_name(e) + " (expected " + want + ")");
     if (k->get() < lo || k->get() > hi) {
-      fail_at(&e, key, "element " + std::to_string(i) + " = " + std::to_string(k->get()) +
-                           " is out of range (expected " + want + ")");
+      fail_at(&e, key,
+              "element " + std::to_string(i) + " = " + std::to_string(k->get()) + " is out of range (expected " + want +
+                  ")");
     }
     out.push_back(k->get());
   }
   return out;
 }
 
-std::vector<std::vector<double>> Section::real_rows(std::string_view key, double lo, double hi,
-                                                    std::size_t inner, std::size_t max_rows) {
+std::vector<std::vector<double>> Section::real_rows(std::string_view key, double lo, double hi, std::size_t inner,
+                                                    std::size_t max_rows) {
   const toml::node& n = node(key);
   const auto* a = n.as_array();
-  const std::string want = "an array of up to " + std::to_string(max_rows) + " arrays of " +
-                           std::to_string(inner) + " numbers in " + fmt(lo) + ".." + fmt(hi);
+  const std::string want = "an array of up to " + std::to_string(max_rows) + " arrays of " + std::to_string(inner) +
+                           " numbers in " + fmt(lo) + ".." + fmt(hi);
   if (a == nullptr) fail_at(&n, key, "is " + type_name(n) + " (expected " + want + ")");
   if (a->size() > max_rows) fail_at(&n, key, "has " + std::to_string(a->size()) + " rows (expected " + want + ")");
   std::vector<std::vector<double>> rows;
   for (std::size_t r = 0; r < a->size(); ++r) {
     const toml::node& rn = *a->get(r);
     const auto* ra = rn.as_array();
-    if (ra == nullptr || ra->size() != inner) fail_at(&rn, key, "row " + std::to_string(r) + " is not " + std::to_string(inner) + " numbers (expected " + want + ")");
+    if (ra == nullptr || ra->size() != inner)
+      fail_at(&rn, key,
+              "row " + std::to_string(r) + " is not " + std::to_string(inner) + " numbers (expected " + want + ")");
     std::vector<double> row;
     for (std::size_t i = 0; i < inner; ++i) {
       const toml::node& e = *ra->get(i);
@@ -195,10 +207,14 @@ std::vector<std::vector<double>> Section::real_rows(std::string_view key, double
       } else if (const auto* k = e.as_integer()) {
         x = static_cast<double>(k->get());
       } else {
-        fail_at(&e, key, "row " + std::to_string(r) + " element " + std::to_string(i) + " is " + type_name(e) + " (expected " + want + ")");
+        fail_at(&e, key,
+                "row " + std::to_string(r) + " element " + std::to_string(i) + " is " + type_name(e) + " (expected " +
+                    want + ")");
       }
       if (!std::isfinite(x) || x < lo || x > hi) {
-        fail_at(&e, key, "row " + std::to_string(r) + " element " + std::to_string(i) + " = " + fmt(x) + " is out of range (expected " + want + ")");
+        fail_at(&e, key,
+                "row " + std::to_string(r) + " element " + std::to_string(i) + " = " + fmt(x) +
+                    " is out of range (expected " + want + ")");
       }
       row.push_back(x);
     }
@@ -227,7 +243,8 @@ Pose Section::pose_fields() {
   if (has_q) {
     const auto q = reals<4>("quaternion", -1.0, 1.0);
     const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    if (std::abs(norm - 1.0) > 1e-3) fail("quaternion", "norm " + fmt(norm) + " is not 1 (expected a unit quaternion within 1e-3)");
+    if (std::abs(norm - 1.0) > 1e-3)
+      fail("quaternion", "norm " + fmt(norm) + " is not 1 (expected a unit quaternion within 1e-3)");
     p.R = Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
   } else {
     const auto r = reals<3>("rpy_deg", -360.0, 360.0);
@@ -250,12 +267,14 @@ std::vector<Section> Section::tables(std::string_view key, std::size_t min_n, st
   const auto* a = n.as_array();
   const std::string want = std::to_string(min_n) + ".." + std::to_string(max_n) + " tables [[" + full(key) + "]]";
   if (a == nullptr) fail_at(&n, key, "is " + type_name(n) + " (expected " + want + ")");
-  if (a->size() < min_n || a->size() > max_n) fail_at(&n, key, "has " + std::to_string(a->size()) + " entries (expected " + want + ")");
+  if (a->size() < min_n || a->size() > max_n)
+    fail_at(&n, key, "has " + std::to_string(a->size()) + " entries (expected " + want + ")");
   std::vector<Section> out;
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::node& e = *a->get(i);
     const auto* t = e.as_table();
-    if (t == nullptr) fail_at(&e, key, "entry " + std::to_string(i) + " is " + type_name(e) + " (expected " + want + ")");
+    if (t == nullptr)
+      fail_at(&e, key, "entry " + std::to_string(i) + " is " + type_name(e) + " (expected " + want + ")");
     out.emplace_back(*t, full(key) + "[" + std::to_string(i) + "]", *file_);
   }
   return out;

@@ -21,9 +21,7 @@ class Section {
   Section(const toml::table& table, std::string path, const std::string& file);
 
   std::int64_t integer(std::string_view key, std::int64_t lo, std::int64_t hi);
-  int int32(std::string_view key, int lo, int hi) {
-    return static_cast<int>(integer(key, lo, hi));
-  }
+  int int32(std::string_view key, int lo, int hi) { return static_cast<int>(integer(key, lo, hi)); }
   std::uint16_t address(std::string_view key) {  // a Modbus table address
     return static_cast<std::uint16_t>(integer(key, 0, 65535));
   }
@@ -39,13 +37,12 @@ class Section {
     for (std::size_t i = 0; i < N; ++i) out[i] = v[i];
     return out;
   }
-  std::vector<double> real_list(std::string_view key, double lo, double hi, std::size_t min_n,
-                                std::size_t max_n);
-  std::vector<std::int64_t> integer_list(std::string_view key, std::int64_t lo, std::int64_t hi,
-                                         std::size_t min_n, std::size_t max_n);
+  std::vector<double> real_list(std::string_view key, double lo, double hi, std::size_t min_n, std::size_t max_n);
+  std::vector<std::int64_t> integer_list(std::string_view key, std::int64_t lo, std::int64_t hi, std::size_t min_n,
+                                         std::size_t max_n);
   // An array of arrays of `inner` numbers each (e.g. joint vectors).
-  std::vector<std::vector<double>> real_rows(std::string_view key, double lo, double hi,
-                                             std::size_t inner, std::size_t max_rows);
+  std::vector<std::vector<double>> real_rows(std::string_view key, double lo, double hi, std::size_t inner,
+                                             std::size_t max_rows);
   // A pose: { position_mm = [x, y, z], and quaternion = [w, x, y, z] or
   // rpy_deg = [roll, pitch, yaw] } with R = Rz(yaw) Ry(pitch) Rx(roll).
   Pose pose(std::string_view key);

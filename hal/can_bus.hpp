@@ -40,13 +40,13 @@ constexpr std::uint32_t kCanStdIdMask = 0x7FFu;       // 11-bit identifier
 constexpr std::uint32_t kCanExtIdMask = 0x1FFFFFFFu;  // 29-bit identifier
 
 struct CanFrame {
-  std::uint32_t id = 0;   // 11 or 29 bits (see extended); no flag bits in here
-  std::uint8_t dlc = 0;   // 0..8 data bytes
+  std::uint32_t id = 0;                // 11 or 29 bits (see extended); no flag bits in here
+  std::uint8_t dlc = 0;                // 0..8 data bytes
   std::array<std::uint8_t, 8> data{};  // bytes past dlc are zero
-  Nanos stamp = 0;        // receive: monotonic arrival time; ignored by send
-  bool extended = false;  // 29-bit identifier
-  bool rtr = false;       // remote transmission request (no data)
-  bool error = false;     // an error frame reported by the controller/driver
+  Nanos stamp = 0;                     // receive: monotonic arrival time; ignored by send
+  bool extended = false;               // 29-bit identifier
+  bool rtr = false;                    // remote transmission request (no data)
+  bool error = false;                  // an error frame reported by the controller/driver
 };
 
 enum class SendResult { Sent, NoRoom, Error };
@@ -58,16 +58,16 @@ enum class BusState { ErrorActive, ErrorPassive, BusOff };
 
 // Monotonic counters since construction; they never decrease or reset.
 struct CanCounters {
-  std::uint64_t tx_frames = 0;      // frames handed to the bus
-  std::uint64_t tx_no_room = 0;     // send() answered NoRoom
-  std::uint64_t tx_errors = 0;      // send() answered Error
-  std::uint64_t rx_frames = 0;      // frames returned by receive() (data and error)
-  std::uint64_t rx_overruns = 0;    // frames lost because a receive queue was full
-  std::uint64_t rx_malformed = 0;   // transport-level garbage discarded (UDP, short reads)
-  std::uint64_t error_frames = 0;   // error frames seen
-  std::uint64_t bus_off_events = 0; // transitions into BusOff
+  std::uint64_t tx_frames = 0;         // frames handed to the bus
+  std::uint64_t tx_no_room = 0;        // send() answered NoRoom
+  std::uint64_t tx_errors = 0;         // send() answered Error
+  std::uint64_t rx_frames = 0;         // frames returned by receive() (data and error)
+  std::uint64_t rx_overruns = 0;       // frames lost because a receive queue was full
+  std::uint64_t rx_malformed = 0;      // transport-level garbage discarded (UDP, short reads)
+  std::uint64_t error_frames = 0;      // error frames seen
+  std::uint64_t bus_off_events = 0;    // transitions into BusOff
   std::uint64_t link_down_events = 0;  // link lost (ENETDOWN, ENODEV, ...)
-  std::uint64_t reopens = 0;        // successful reopen after a link loss
+  std::uint64_t reopens = 0;           // successful reopen after a link loss
 };
 
 struct CanFilter {

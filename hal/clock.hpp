@@ -31,8 +31,12 @@ class ManualClock final : public Clock {
  public:
   explicit ManualClock(Nanos start = 0) : t_(start) {}
   [[nodiscard]] Nanos now() const override { return t_; }
-  void set(Nanos t) { if (t > t_) t_ = t; }
-  void advance(Nanos dt) { if (dt > 0) t_ += dt; }
+  void set(Nanos t) {
+    if (t > t_) t_ = t;
+  }
+  void advance(Nanos dt) {
+    if (dt > 0) t_ += dt;
+  }
 
  private:
   Nanos t_;

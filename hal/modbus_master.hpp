@@ -74,11 +74,16 @@ struct ModbusError {
 // A short stable name; static storage.
 constexpr const char* to_string(ModbusErrorKind k) {
   switch (k) {
-    case ModbusErrorKind::Timeout: return "timeout";
-    case ModbusErrorKind::Disconnected: return "disconnected";
-    case ModbusErrorKind::Exception: return "exception";
-    case ModbusErrorKind::Io: return "io";
-    case ModbusErrorKind::InvalidArgument: return "invalid argument";
+    case ModbusErrorKind::Timeout:
+      return "timeout";
+    case ModbusErrorKind::Disconnected:
+      return "disconnected";
+    case ModbusErrorKind::Exception:
+      return "exception";
+    case ModbusErrorKind::Io:
+      return "io";
+    case ModbusErrorKind::InvalidArgument:
+      return "invalid argument";
   }
   return "?";
 }
@@ -92,10 +97,14 @@ enum class ModbusConnectionState : std::uint8_t {
 
 constexpr const char* to_string(ModbusConnectionState s) {
   switch (s) {
-    case ModbusConnectionState::Disconnected: return "disconnected";
-    case ModbusConnectionState::Connecting: return "connecting";
-    case ModbusConnectionState::Connected: return "connected";
-    case ModbusConnectionState::Backoff: return "backoff";
+    case ModbusConnectionState::Disconnected:
+      return "disconnected";
+    case ModbusConnectionState::Connecting:
+      return "connecting";
+    case ModbusConnectionState::Connected:
+      return "connected";
+    case ModbusConnectionState::Backoff:
+      return "backoff";
   }
   return "?";
 }

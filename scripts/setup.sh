@@ -9,8 +9,8 @@ build_pkgs=(build-essential cmake ninja-build pkg-config git
   libgtest-dev libgmock-dev libbenchmark-dev)
 # mbpoll: a standard Modbus client against the valve-terminal simulator;
 # qemu/busybox/cpio: the kernel CAN tests in a Debian kernel under qemu;
-# clang + libclang-rt: sanitizer runtime alternatives and clang-tidy.
-test_pkgs=(mbpoll qemu-system-x86 busybox-static cpio kmod xz-utils zstd)
+# clang-format: the format check (tests/format).
+test_pkgs=(mbpoll qemu-system-x86 busybox-static cpio kmod xz-utils zstd clang-format)
 
 pkgs=("${build_pkgs[@]}")
 [ "$what" = test ] && pkgs+=("${test_pkgs[@]}")

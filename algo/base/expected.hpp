@@ -23,20 +23,29 @@ Unexpected<E> unexpected(E e) {
 template <typename T, typename E>
 class Expected {
  public:
-  Expected(T value) : v_(std::in_place_index<0>, std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Expected(T value) : v_(std::in_place_index<0>, std::move(value)) {}            // NOLINT(google-explicit-constructor)
   Expected(Unexpected<E> u) : v_(std::in_place_index<1>, std::move(u.error)) {}  // NOLINT(google-explicit-constructor)
 
   [[nodiscard]] bool has_value() const { return v_.index() == 0; }
   explicit operator bool() const { return has_value(); }
 
-  T& value() { assert(has_value()); return std::get<0>(v_); }
-  const T& value() const { assert(has_value()); return std::get<0>(v_); }
+  T& value() {
+    assert(has_value());
+    return std::get<0>(v_);
+  }
+  const T& value() const {
+    assert(has_value());
+    return std::get<0>(v_);
+  }
   T& operator*() { return value(); }
   const T& operator*() const { return value(); }
   T* operator->() { return &value(); }
   const T* operator->() const { return &value(); }
 
-  const E& error() const { assert(!has_value()); return std::get<1>(v_); }
+  const E& error() const {
+    assert(!has_value());
+    return std::get<1>(v_);
+  }
 
  private:
   std::variant<T, E> v_;
@@ -50,7 +59,10 @@ class Expected<void, E> {
   Expected(Unexpected<E> u) : ok_(false), e_(std::move(u.error)) {}  // NOLINT(google-explicit-constructor)
   [[nodiscard]] bool has_value() const { return ok_; }
   explicit operator bool() const { return ok_; }
-  const E& error() const { assert(!ok_); return e_; }
+  const E& error() const {
+    assert(!ok_);
+    return e_;
+  }
 
  private:
   bool ok_ = true;

@@ -14,8 +14,7 @@ namespace ovicut {
 template <typename T>
 class FixedVectorView {
  public:
-  FixedVectorView(T* data, std::size_t* size, std::size_t capacity)
-      : data_(data), size_(size), capacity_(capacity) {}
+  FixedVectorView(T* data, std::size_t* size, std::size_t capacity) : data_(data), size_(size), capacity_(capacity) {}
   [[nodiscard]] std::size_t size() const { return *size_; }
   [[nodiscard]] std::size_t capacity() const { return capacity_; }
   [[nodiscard]] bool empty() const { return *size_ == 0; }
@@ -26,8 +25,14 @@ class FixedVectorView {
     return true;
   }
   void clear() { *size_ = 0; }
-  T& operator[](std::size_t i) { assert(i < *size_); return data_[i]; }
-  const T& operator[](std::size_t i) const { assert(i < *size_); return data_[i]; }
+  T& operator[](std::size_t i) {
+    assert(i < *size_);
+    return data_[i];
+  }
+  const T& operator[](std::size_t i) const {
+    assert(i < *size_);
+    return data_[i];
+  }
   T* begin() { return data_; }
   T* end() { return data_ + *size_; }
   const T* begin() const { return data_; }
@@ -53,11 +58,23 @@ class FixedVector {
     data_[size_++] = v;
     return true;
   }
-  void pop_back() { assert(size_ > 0); --size_; }
+  void pop_back() {
+    assert(size_ > 0);
+    --size_;
+  }
   void clear() { size_ = 0; }
-  T& operator[](std::size_t i) { assert(i < size_); return data_[i]; }
-  const T& operator[](std::size_t i) const { assert(i < size_); return data_[i]; }
-  T& back() { assert(size_ > 0); return data_[size_ - 1]; }
+  T& operator[](std::size_t i) {
+    assert(i < size_);
+    return data_[i];
+  }
+  const T& operator[](std::size_t i) const {
+    assert(i < size_);
+    return data_[i];
+  }
+  T& back() {
+    assert(size_ > 0);
+    return data_[size_ - 1];
+  }
   T* begin() { return data_.data(); }
   T* end() { return data_.data() + size_; }
   const T* begin() const { return data_.data(); }

@@ -18,9 +18,7 @@ struct Pose {
   Vec3 t = Vec3::Zero();
 
   static Pose identity() { return {}; }
-  static Pose from_matrix(const Mat4& m) {
-    return Pose{m.topLeftCorner<3, 3>(), m.topRightCorner<3, 1>()};
-  }
+  static Pose from_matrix(const Mat4& m) { return Pose{m.topLeftCorner<3, 3>(), m.topRightCorner<3, 1>()}; }
   [[nodiscard]] Mat4 matrix() const {
     Mat4 m = Mat4::Identity();
     m.topLeftCorner<3, 3>() = R;

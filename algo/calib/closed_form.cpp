@@ -128,8 +128,8 @@ Expected<Estimate, CalibError> closed_form(SampleSpan s, std::span<const bool> u
   e.Y.R = r.RY;
   e.Z.R = r.RZ;
   if (!e.X.R.allFinite() || !e.Y.R.allFinite() || !e.Z.R.allFinite() || !solve_translations(s, use, e))
-    return unexpected(make_error(CalibErrorCode::Degenerate,
-                                 "degenerate sample set: the closed-form solution is undetermined"));
+    return unexpected(
+        make_error(CalibErrorCode::Degenerate, "degenerate sample set: the closed-form solution is undetermined"));
   return e;
 }
 

@@ -34,15 +34,15 @@ enum class StepRule : std::uint8_t { Paper, BarzilaiBorwein };
 
 struct PaperOptions {
   std::array<double, 4> mu{1, 1, 1, 1};
-  int m = 3;                    // stochastic steps per epoch (update frequency)
-  double eta0 = 0.1;            // step of the first epoch
-  int max_iterations = 5000;    // epoch cap
-  double tolerance = 1e-10;     // on ||grad g||_F
+  int m = 3;                  // stochastic steps per epoch (update frequency)
+  double eta0 = 0.1;          // step of the first epoch
+  int max_iterations = 5000;  // epoch cap
+  double tolerance = 1e-10;   // on ||grad g||_F
   PaperInit init = PaperInit::Identity;
   StepRule step = StepRule::Paper;
-  std::uint64_t seed = 1;       // stochastic index sequence (deterministic)
+  std::uint64_t seed = 1;  // stochastic index sequence (deterministic)
   Mat3 given_RX = Mat3::Identity(), given_RY = Mat3::Identity(), given_RZ = Mat3::Identity();
-  NoiseModel noise;             // only for the reported chi^2 and standard deviations
+  NoiseModel noise;  // only for the reported chi^2 and standard deviations
 };
 
 // V as three 3 x 3 blocks.

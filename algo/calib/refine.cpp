@@ -89,8 +89,7 @@ double robust_scale(SampleSpan s, const Mask& use, const Chi2& chi2) {
   return std::max(1.0, *mid / kChi2Dof6Median);
 }
 
-LmReport refine_lm(SampleSpan s, const Mask& use, const NoiseModel& nm, double c2, int max_iter,
-                   Estimate& e) {
+LmReport refine_lm(SampleSpan s, const Mask& use, const NoiseModel& nm, double c2, int max_iter, Estimate& e) {
   LmReport rep;
   Normal N;
   Factors L;
@@ -138,18 +137,16 @@ LmReport refine_lm(SampleSpan s, const Mask& use, const NoiseModel& nm, double c
   return rep;
 }
 
-Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const NoiseModel& nm,
-                                         CalibResult& r) {
+Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const NoiseModel& nm, CalibResult& r) {
   const Estimate& e = r.est;
   std::size_t nin = 0;
   for (std::size_t i = 0; i < s.size(); ++i) nin += use[i] ? 1 : 0;
   const Identifiability id = identifiability(s, std::span<const bool>(use.data(), s.size()), e);
   if (!(id.rot_min_eig >= kDegenerateEig) || !(id.trans_min_eig >= kDegenerateEig))
-    return unexpected(make_error(
-        CalibErrorCode::Degenerate,
-        "degenerate sample set: the samples do not determine X, Y, Z (too little rotation "
-        "diversity; weakest rotation direction %.2e, translation %.2e, need >= %.0e)",
-        id.rot_min_eig, id.trans_min_eig, kDegenerateEig));
+    return unexpected(make_error(CalibErrorCode::Degenerate,
+                                 "degenerate sample set: the samples do not determine X, Y, Z (too little rotation "
+                                 "diversity; weakest rotation direction %.2e, translation %.2e, need >= %.0e)",
+                                 id.rot_min_eig, id.trans_min_eig, kDegenerateEig));
 
   r.residuals.clear();
   r.outliers.clear();
@@ -187,8 +184,7 @@ Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const No
   Eigen::LDLT<Mat18> ldlt(N.H);
   const Mat18 cov = ldlt.solve(Mat18::Identity()) * r.variance_factor;
   if (ldlt.info() != Eigen::Success || !cov.allFinite())
-    return unexpected(make_error(CalibErrorCode::Degenerate,
-                                 "degenerate sample set: the normal matrix is singular"));
+    return unexpected(make_error(CalibErrorCode::Degenerate, "degenerate sample set: the normal matrix is singular"));
   PoseStd* out[3] = {&r.std_X, &r.std_Y, &r.std_Z};
   for (int k = 0; k < 3; ++k)
     for (int a = 0; a < 3; ++a) {

@@ -26,13 +26,11 @@ struct LmReport {
 };
 // Minimises sum rho(chi^2_i) over the masked samples; c2 <= 0: plain least
 // squares, else the Cauchy loss c2 log(1 + chi^2 / c2).
-LmReport refine_lm(SampleSpan s, const Mask& use, const NoiseModel& nm, double c2, int max_iter,
-                   Estimate& e);
+LmReport refine_lm(SampleSpan s, const Mask& use, const NoiseModel& nm, double c2, int max_iter, Estimate& e);
 
 // Fills residuals, rms, standard deviations and variance factor of r for the
 // estimate r.est, the inliers `use`, and the outlier list. Returns an error
 // if the set is degenerate at the estimate.
-Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const NoiseModel& nm,
-                                         CalibResult& r);
+Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const NoiseModel& nm, CalibResult& r);
 
 }  // namespace ovicut::calib

@@ -12,8 +12,8 @@ CalibOutcome solve_robust(SampleSpan s, const RobustOptions& opt) {
   if (n > kMaxSamples)
     return unexpected(make_error(CalibErrorCode::TooManySamples, "%zu samples, at most %zu", n, kMaxSamples));
   if (n < kMinSamplesRobust)
-    return unexpected(make_error(CalibErrorCode::TooFewSamples,
-                                 "%zu samples: method robust needs at least %zu", n, kMinSamplesRobust));
+    return unexpected(make_error(CalibErrorCode::TooFewSamples, "%zu samples: method robust needs at least %zu", n,
+                                 kMinSamplesRobust));
   if (!(opt.noise.rot_rad > 0) || !(opt.noise.trans_mm > 0))
     return unexpected(make_error(CalibErrorCode::InvalidOption, "the noise standard deviations must be > 0"));
 

@@ -23,9 +23,9 @@ namespace ovicut::calib {
 struct RobustOptions {
   NoiseModel noise;
   bool reject_outliers = true;
-  double outlier_chi2 = 22.458;   // chi^2(6) quantile 0.999, in units of the robust scale
-  double cauchy_c2 = 25.0;        // Cauchy loss scale on chi^2, same units
-  int max_iterations = 50;        // per LM run
+  double outlier_chi2 = 22.458;  // chi^2(6) quantile 0.999, in units of the robust scale
+  double cauchy_c2 = 25.0;       // Cauchy loss scale on chi^2, same units
+  int max_iterations = 50;       // per LM run
 };
 
 CalibOutcome solve_robust(SampleSpan samples, const RobustOptions& opt);

@@ -64,8 +64,6 @@ Mat3 nearest_rotation(const Mat3& M) {
   return U * V.transpose();
 }
 
-double rotation_angle_between(const Mat3& R1, const Mat3& R2) {
-  return so3_log(R1.transpose() * R2).norm();
-}
+double rotation_angle_between(const Mat3& R1, const Mat3& R2) { return so3_log(R1.transpose() * R2).norm(); }
 
 }  // namespace ovicut::calib

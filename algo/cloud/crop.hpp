@@ -13,8 +13,8 @@ struct Box {
   Point min = Point::Zero();
   Point max = Point::Zero();
   [[nodiscard]] bool contains(const Point& p) const {
-    return p.x() >= min.x() && p.x() <= max.x() && p.y() >= min.y() && p.y() <= max.y() &&
-           p.z() >= min.z() && p.z() <= max.z();
+    return p.x() >= min.x() && p.x() <= max.x() && p.y() >= min.y() && p.y() <= max.y() && p.z() >= min.z() &&
+           p.z() <= max.z();
   }
 };
 

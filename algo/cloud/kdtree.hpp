@@ -17,17 +17,17 @@ namespace ovicut::cloud {
 struct SpanAdaptor {
   std::span<const Point> pts;
   [[nodiscard]] std::size_t kdtree_get_point_count() const { return pts.size(); }
-  [[nodiscard]] float kdtree_get_pt(std::size_t i, std::size_t d) const {
-    return pts[i][static_cast<Eigen::Index>(d)];
-  }
+  [[nodiscard]] float kdtree_get_pt(std::size_t i, std::size_t d) const { return pts[i][static_cast<Eigen::Index>(d)]; }
   template <class BBOX>
-  bool kdtree_get_bbox(BBOX&) const { return false; }
+  bool kdtree_get_bbox(BBOX&) const {
+    return false;
+  }
 };
 
 class KdTree {
  public:
-  using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, SpanAdaptor>,
-                                                    SpanAdaptor, 3, std::uint32_t>;
+  using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, SpanAdaptor>, SpanAdaptor, 3,
+                                                    std::uint32_t>;
   void build(std::span<const Point> pts) {
     adaptor_.pts = pts;
     index_ = std::make_unique<Index>(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(16));

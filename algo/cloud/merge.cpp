@@ -5,8 +5,7 @@
 namespace ovicut::cloud {
 namespace {
 template <typename Sink>
-void merge_into(const RigidF& M, const CropSet& crop, std::span<const Point> scan, MergeCounts& c,
-                Sink&& sink) {
+void merge_into(const RigidF& M, const CropSet& crop, std::span<const Point> scan, MergeCounts& c, Sink&& sink) {
   c.in += scan.size();
   const bool any_crop = crop.size() > 0;
   for (const Point& s : scan) {

@@ -26,7 +26,6 @@ void merge_scan(const RigidF& M, const CropSet& crop, std::span<const Point> sca
                 MergeCounts& counts);
 
 // The same, inserting into a voxel grid instead of a cloud.
-void merge_scan(const RigidF& M, const CropSet& crop, std::span<const Point> scan, VoxelGrid& out,
-                MergeCounts& counts);
+void merge_scan(const RigidF& M, const CropSet& crop, std::span<const Point> scan, VoxelGrid& out, MergeCounts& counts);
 
 }  // namespace ovicut::cloud

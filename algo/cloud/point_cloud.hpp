@@ -33,7 +33,9 @@ class PointCloud {
   }
   void clear() { points_.clear(); }  // keeps the capacity
   // Shrinks the visible size (e.g. after an in-place filter); never grows.
-  void truncate(std::size_t n) { if (n < points_.size()) points_.resize(n); }
+  void truncate(std::size_t n) {
+    if (n < points_.size()) points_.resize(n);
+  }
   // Sets the size to n within the capacity (new points are left
   // uninitialised: Vector3f's default constructor does nothing), for filling
   // through data(). Returns false, changing nothing, when n > capacity().

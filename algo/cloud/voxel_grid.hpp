@@ -42,8 +42,7 @@ class VoxelGrid {
     const float fx = p.x() * inv + static_cast<float>(kBias);
     const float fy = p.y() * inv + static_cast<float>(kBias);
     const float fz = p.z() * inv + static_cast<float>(kBias);
-    if (!(fx >= 0.f && fy >= 0.f && fz >= 0.f && fx < kMaxCoord && fy < kMaxCoord && fz < kMaxCoord))
-      return false;
+    if (!(fx >= 0.f && fy >= 0.f && fz >= 0.f && fx < kMaxCoord && fy < kMaxCoord && fz < kMaxCoord)) return false;
     const auto ix = static_cast<std::uint32_t>(fx), iy = static_cast<std::uint32_t>(fy),
                iz = static_cast<std::uint32_t>(fz);
     const std::uint32_t s = find_or_add(ix, iy, iz);
@@ -94,8 +93,7 @@ class VoxelGrid {
   }
   [[nodiscard]] std::uint32_t home(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {
     std::uint64_t h = (std::uint64_t{x >> 2} * 0x9E3779B97F4A7C15ull) ^
-                      (std::uint64_t{y >> 2} * 0xC2B2AE3D27D4EB4Full) ^
-                      (std::uint64_t{z >> 2} * 0x165667B19E3779F9ull);
+                      (std::uint64_t{y >> 2} * 0xC2B2AE3D27D4EB4Full) ^ (std::uint64_t{z >> 2} * 0x165667B19E3779F9ull);
     h ^= h >> 29;
     const std::uint64_t local = (x & 3u) | ((y & 3u) << 2) | ((z & 3u) << 4);
     return static_cast<std::uint32_t>(((h << 6) | local) & mask_);

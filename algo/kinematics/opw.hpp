@@ -65,8 +65,8 @@ IkSolutions inverse(const OpwParameters& p, const Pose& flange);
 // matters for axes 4 and 6, whose ranges exceed one turn, and for the IRB
 // 1600's axis 3, -245..+65 deg). nullopt if the branch is unreachable, the
 // branch index is out of range, or no equivalent is inside the limits.
-std::optional<Joints> inverse_branch(const OpwParameters& p, const JointLimits& lim,
-                                     const Pose& flange, int branch, const Joints& seed);
+std::optional<Joints> inverse_branch(const OpwParameters& p, const JointLimits& lim, const Pose& flange, int branch,
+                                     const Joints& seed);
 
 // The in-limit solution (over all branches, as inverse_branch) nearest to
 // seed in Euclidean joint-space distance; ties go to the lower branch index.
@@ -75,8 +75,8 @@ struct IkPick {
   Joints q;
   int branch;
 };
-std::optional<IkPick> inverse_nearest(const OpwParameters& p, const JointLimits& lim,
-                                      const Pose& flange, const Joints& seed);
+std::optional<IkPick> inverse_nearest(const OpwParameters& p, const JointLimits& lim, const Pose& flange,
+                                      const Joints& seed);
 
 // The wrist centre's largest distance from axis 1 at shoulder height, mm:
 // a1 + c2 + sqrt(c3^2 + a2^2) (2605 mm for the IRB 6700-200/2.60).

@@ -18,9 +18,7 @@ Vec3 centre_from_model(const OpwParameters& p, const Joints& th) {
 
 }  // namespace
 
-Vec3 wrist_centre(const OpwParameters& p, const Joints& q) {
-  return centre_from_model(p, detail::to_model(p, q));
-}
+Vec3 wrist_centre(const OpwParameters& p, const Joints& q) { return centre_from_model(p, detail::to_model(p, q)); }
 
 Pose forward(const OpwParameters& p, const Joints& q) {
   const Joints th = detail::to_model(p, q);

@@ -10,8 +10,8 @@ double reach_mm(const OpwParameters& p) { return p.a1 + p.c2 + std::hypot(p.c3, 
 
 std::array<int, 4> robconf(const Joints& q, int branch) {
   const auto quadrant = [](double a) { return static_cast<int>(std::floor(a / (kPi / 2.0))); };
-  const int cfx = 4 * (branch & kBranchShoulderBack) + (branch & kBranchElbowDown) +
-                  ((branch & kBranchWristFlip) != 0 ? 1 : 0);
+  const int cfx =
+      4 * (branch & kBranchShoulderBack) + (branch & kBranchElbowDown) + ((branch & kBranchWristFlip) != 0 ? 1 : 0);
   return {quadrant(q[0]), quadrant(q[3]), quadrant(q[5]), cfx};
 }
 

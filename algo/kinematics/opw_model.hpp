@@ -43,7 +43,7 @@ inline Mat3 rot_ce(double t4, double t5, double t6) {
   const double s6 = std::sin(t6), c6 = std::cos(t6);
   Mat3 r;
   r << c4 * c5 * c6 - s4 * s6, -c4 * c5 * s6 - s4 * c6, c4 * s5,  //
-      s4 * c5 * c6 + c4 * s6, -s4 * c5 * s6 + c4 * c6, s4 * s5,    //
+      s4 * c5 * c6 + c4 * s6, -s4 * c5 * s6 + c4 * c6, s4 * s5,   //
       -s5 * c6, s5 * s6, c5;
   return r;
 }

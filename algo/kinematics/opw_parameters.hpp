@@ -19,7 +19,7 @@ using Joints = std::array<double, 6>;
 
 struct OpwParameters {
   double a1 = 0, a2 = 0, b = 0, c1 = 0, c2 = 0, c3 = 0, c4 = 0;
-  Joints offsets{};                     // rad: theta = sign * q - offset (see above)
+  Joints offsets{};                            // rad: theta = sign * q - offset (see above)
   std::array<int, 6> signs{1, 1, 1, 1, 1, 1};  // sign correction per axis
 };
 

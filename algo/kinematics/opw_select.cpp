@@ -32,8 +32,8 @@ double distance2(const Joints& a, const Joints& b) {
 
 }  // namespace
 
-std::optional<Joints> inverse_branch(const OpwParameters& p, const JointLimits& lim,
-                                     const Pose& flange, int branch, const Joints& seed) {
+std::optional<Joints> inverse_branch(const OpwParameters& p, const JointLimits& lim, const Pose& flange, int branch,
+                                     const Joints& seed) {
   if (branch < 0 || branch >= kBranchCount) return std::nullopt;
   const IkSolutions all = inverse(p, flange);
   const auto b = static_cast<std::size_t>(branch);
@@ -41,8 +41,8 @@ std::optional<Joints> inverse_branch(const OpwParameters& p, const JointLimits& 
   return fit(all.q[b], lim, seed);
 }
 
-std::optional<IkPick> inverse_nearest(const OpwParameters& p, const JointLimits& lim,
-                                      const Pose& flange, const Joints& seed) {
+std::optional<IkPick> inverse_nearest(const OpwParameters& p, const JointLimits& lim, const Pose& flange,
+                                      const Joints& seed) {
   const IkSolutions all = inverse(p, flange);
   std::optional<IkPick> best;
   double best_d = 0;

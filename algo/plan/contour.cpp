@@ -163,8 +163,9 @@ ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const Con
     }
   }
   if (part_list_.empty()) return ContourStatus::NoPath;
-  std::sort(part_list_.begin(), part_list_.end(),
-            [&](const Part& l, const Part& r) { return prm.start_low_y ? l.y_start < r.y_start : l.y_start > r.y_start; });
+  std::sort(part_list_.begin(), part_list_.end(), [&](const Part& l, const Part& r) {
+    return prm.start_low_y ? l.y_start < r.y_start : l.y_start > r.y_start;
+  });
   for (std::size_t k = 0; k < part_list_.size(); ++k) {
     const Part& pt = part_list_[k];
     for (std::size_t i = 0; i < pt.count; ++i) {

@@ -61,8 +61,8 @@ class ContourTracer {
   void reserve(std::size_t max_slab_points, std::size_t max_nodes, std::size_t max_out);
   // Traces the path through `slab` (points already selected by the slab test)
   // into out (cleared; at most out.capacity() points, else Full).
-  ContourStatus trace(std::span<const cloud::Point> slab, const ContourParams& prm,
-                      std::vector<ContourPoint>& out, int& parts);
+  ContourStatus trace(std::span<const cloud::Point> slab, const ContourParams& prm, std::vector<ContourPoint>& out,
+                      int& parts);
 
  private:
   struct Node {

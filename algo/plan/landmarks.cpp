@@ -37,7 +37,8 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
   for (const auto& p : cloud)
     if ((p.head<2>().cast<double>() - c).squaredNorm() <= r2) z_neck = std::min(z_neck, static_cast<double>(p.z()));
   if (z_neck == std::numeric_limits<double>::max())
-    return unexpected(make_error(PlanErrorCode::EmptyCloud, "no points within %.0f mm of the centre line", prm.centre_radius_mm));
+    return unexpected(
+        make_error(PlanErrorCode::EmptyCloud, "no points within %.0f mm of the centre line", prm.centre_radius_mm));
   lm.z_neck = z_neck;
   lm.z_hindleg = zmax;
   const double top = z_neck + 0.5 * (zmax - z_neck);
@@ -58,7 +59,8 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
       return unexpected(make_error(PlanErrorCode::MissingForeleg,
                                    "missing foreleg on the %s side: farthest point %.0f mm from the centre line, "
                                    "a foreleg reaches at least %.0f mm",
-                                   s == 0 ? "low-y" : "high-y", std::max(0.0, best[static_cast<std::size_t>(s)]), need));
+                                   s == 0 ? "low-y" : "high-y", std::max(0.0, best[static_cast<std::size_t>(s)]),
+                                   need));
   }
   lm.z_foreleg = 0.5 * (lm.foreleg_tip[0].z() + lm.foreleg_tip[1].z());
   if (!(lm.z_neck < lm.z_foreleg && lm.z_foreleg < lm.z_hindleg))

@@ -38,11 +38,11 @@ struct PlanParams {
   std::size_t max_waypoints_per_cut = 400;
   // the cell
   Vec3 scan_robot_base = Vec3(2700, 0, 0);  // {O1} origin in {O2}: the back faces it
-  Pose tool;                                 // {U} in {E2}
-  OpwParameters opw;                          // cutting robot
+  Pose tool;                                // {U} in {E2}
+  OpwParameters opw;                        // cutting robot
   JointLimits limits;
-  Joints seed{};                              // IK seed for the first cut (the park position)
-  bool check_reach = true;                    // false only in tests of geometry alone
+  Joints seed{};            // IK seed for the first cut (the park position)
+  bool check_reach = true;  // false only in tests of geometry alone
 };
 
 }  // namespace ovicut::plan

@@ -17,11 +17,11 @@ inline constexpr int kCutCount = 7;
 
 struct Landmarks {
   double z_neck = 0, z_foreleg = 0, z_hindleg = 0;
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // centre line (x, y) in {O2}
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();             // centre line (x, y) in {O2}
   std::array<Vec3, 2> foreleg_tip{Vec3::Zero(), Vec3::Zero()};  // [0] low-y side, [1] high-y side
-  double body_width_cut4 = 0;  // y-extent of the slab at cut 4, mm
-  double facing_deg = 0;       // angle between the back's mean outward normal and the direction to the scanning robot
-  double z_min = 0, z_max = 0; // extent of the filtered cloud
+  double body_width_cut4 = 0;                                   // y-extent of the slab at cut 4, mm
+  double facing_deg = 0;        // angle between the back's mean outward normal and the direction to the scanning robot
+  double z_min = 0, z_max = 0;  // extent of the filtered cloud
 };
 
 // One tool pose on a path. p is on the carcass surface (plan.json "p"); the
@@ -82,8 +82,8 @@ const char* to_string(PlanErrorCode c);
 struct PlanError {
   PlanErrorCode code = PlanErrorCode::EmptyCloud;
   std::array<char, 192> message{};
-  int cut = 0;       // 1..7 when the error is about a cut
-  int waypoint = -1; // index when about a waypoint; -2 approach, -3 retract
+  int cut = 0;        // 1..7 when the error is about a cut
+  int waypoint = -1;  // index when about a waypoint; -2 approach, -3 retract, -4 transit via-point
 };
 
 template <typename... Args>

@@ -13,6 +13,8 @@ namespace {
 constexpr std::size_t kMaxSlabPoints = 200000;
 constexpr std::size_t kMaxNodes = 4096;
 constexpr std::size_t kMaxVia = 8;
+constexpr std::size_t kCut2TangentHalfWindow = 5;
+constexpr double kViaMarginMm = 10.0;
 constexpr std::array<int, 6> kHorizontalIds{1, 3, 4, 5, 6, 7};
 }  // namespace
 
@@ -48,22 +50,35 @@ std::size_t Planner::prepare(std::span<const cloud::Point> voxels) {
   return filtered_.size();
 }
 
-void Planner::finish_cut(Cut& cut) {
+void Planner::finish_cut(Cut& cut, std::size_t half_window) {
   // orientation, TCP, approach, retract for waypoints with p and outward set
-  const std::size_t n = cut.waypoints.size();
+  auto& wp = cut.waypoints;
+  const std::size_t n = wp.size();
+  const double min_chord = prm_.waypoint_spacing_mm;
   for (std::size_t i = 0; i < n; ++i) {
-    Waypoint& w = cut.waypoints[i];
-    const std::size_t i0 = i == 0 ? 0 : i - 1, i1 = std::min(i + 1, n - 1);
-    Vec3 t = cut.waypoints[i1].p - cut.waypoints[i0].p;
-    // across a gap between parts the tangent of the part itself
-    if (cut.waypoints[i1].part != w.part) t = w.p - cut.waypoints[i0].p;
-    if (cut.waypoints[i0].part != w.part) t = cut.waypoints[i1].p - w.p;
+    Waypoint& w = wp[i];
+    // The tangent is the chord between neighbours of the same part, widened
+    // until it is at least one spacing long: the last step of a part is
+    // often a millimetre or two (both ends are kept), and a tangent over it
+    // would point anywhere.
+    std::size_t lo = i, hi = i;
+    auto widen = [&] {
+      bool moved = false;
+      if (lo > 0 && wp[lo - 1].part == w.part) --lo, moved = true;
+      if (hi + 1 < n && wp[hi + 1].part == w.part) ++hi, moved = true;
+      return moved;
+    };
+    for (std::size_t k = 0; k < half_window; ++k)
+      if (!widen()) break;
+    while ((wp[hi].p - wp[lo].p).norm() < min_chord)
+      if (!widen()) break;
+    const Vec3 t = wp[hi].p - wp[lo].p;
     const Mat3 R = tool_rotation(t, -w.outward, cut.plane_normal);
     w.q = to_quat(R);
     w.tcp = w.p + prm_.cut_depth_mm * R.col(2);
   }
-  const Waypoint& f = cut.waypoints.front();
-  const Waypoint& l = cut.waypoints.back();
+  const Waypoint& f = wp.front();
+  const Waypoint& l = wp.back();
   cut.approach = ToolPose{f.p + prm_.clearance_mm * f.outward, f.q, {}, false};
   cut.retract = ToolPose{l.p + prm_.clearance_mm * l.outward, l.q, {}, false};
 }
@@ -72,8 +87,9 @@ Expected<void, PlanError> Planner::horizontal_cut(int id, double z, std::span<co
                                                   const Eigen::Vector2d& facing) {
   Cut& cut = plan_.cuts[static_cast<std::size_t>(id - 1)];
   if (static_cast<int>(slab.size()) < prm_.min_slab_points) {
-    PlanError e = make_error(PlanErrorCode::SlabTooFewPoints, "cut %d: slab with too few points (%zu at z %.1f mm, need %d)",
-                             id, slab.size(), z, prm_.min_slab_points);
+    PlanError e =
+        make_error(PlanErrorCode::SlabTooFewPoints, "cut %d: slab with too few points (%zu at z %.1f mm, need %d)", id,
+                   slab.size(), z, prm_.min_slab_points);
     e.cut = id;
     return unexpected(e);
   }
@@ -105,7 +121,7 @@ Expected<void, PlanError> Planner::horizontal_cut(int id, double z, std::span<co
     w.part = c.part;
     cut.waypoints.push_back(w);
   }
-  finish_cut(cut);
+  finish_cut(cut, 1);
   return {};
 }
 
@@ -173,8 +189,8 @@ Expected<const Plan*, PlanError> Planner::plan(std::size_t points_in) {
     Cut& c2 = plan_.cuts[1];
     const Vec3 c = plan_.cuts[4].waypoints.front().p, a = plan_.cuts[0].waypoints.front().p;
     if (!cut2_.build(pts, c, a, L.centre, prm_.waypoint_spacing_mm, 4 * prm_.clearance_mm, c2)) {
-      PlanError e = make_error(PlanErrorCode::Degenerate, "cut 2: no surface between c and a (%.0f mm apart)",
-                               (a - c).norm());
+      PlanError e =
+          make_error(PlanErrorCode::Degenerate, "cut 2: no surface between c and a (%.0f mm apart)", (a - c).norm());
       e.cut = 2;
       return unexpected(e);
     }
@@ -205,21 +221,31 @@ Expected<const Plan*, PlanError> Planner::plan(std::size_t points_in) {
         }
       }
     }
-    finish_cut(c2);
+    // The tangent over +-50 mm: the nearest-surface points zigzag where the
+    // line crosses the foreleg roots, and a tangent from the neighbours
+    // alone would swing the blade by tens of degrees between waypoints.
+    finish_cut(c2, kCut2TangentHalfWindow);
   }
   // transit between consecutive cuts in execution order
   GrownBox box{plan_.box_min - Vec3::Constant(prm_.clearance_mm), plan_.box_max + Vec3::Constant(prm_.clearance_mm)};
+  // Via-points point z_U at the box's axis; the via stands off the grown box
+  // by the cutter's length as well, so a flange on the carcass side of the
+  // TCP (a blade that reaches through, docs/tool-frame.md) stays outside too.
+  const double via_margin = kViaMarginMm + prm_.tool.t.norm();
   for (std::size_t k = 1; k < prm_.order.size(); ++k) {
     const Cut& prev = plan_.cuts[static_cast<std::size_t>(prm_.order[k - 1] - 1)];
     Cut& next = plan_.cuts[static_cast<std::size_t>(prm_.order[k] - 1)];
     plan_transit(prev.retract.p, prev.waypoints.back().outward, next.approach.p, next.waypoints.front().outward, box,
-                 10.0, next.via);
+                 via_margin, next.via);
   }
   // reachability in execution order, one branch per cut
   if (prm_.check_reach) {
     Joints seed = prm_.seed;
     for (int id : prm_.order) {
-      auto r = check_reach(plan_.cuts[static_cast<std::size_t>(id - 1)], prm_, seed);
+      Cut& c = plan_.cuts[static_cast<std::size_t>(id - 1)];
+      auto t = check_transit(c, prm_, seed);
+      if (!t) return unexpected(t.error());
+      auto r = check_reach(c, prm_, seed);
       if (!r) return unexpected(r.error());
     }
   }

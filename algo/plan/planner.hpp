@@ -46,7 +46,8 @@ class Planner {
  private:
   Expected<void, PlanError> horizontal_cut(int id, double z, std::span<const cloud::Point> slab,
                                            const Eigen::Vector2d& facing);
-  void finish_cut(Cut& cut);
+  // The tangent of waypoint i is taken between waypoints i -+ half_window.
+  void finish_cut(Cut& cut, std::size_t half_window);
 
   PlanParams prm_;
   cloud::PointCloud voxels_, filtered_;

@@ -47,9 +47,12 @@ Expected<void, PlanError> check_reach(Cut& cut, const PlanParams& prm, Joints& s
       const auto q = kin::inverse_branch(prm.opw, prm.limits, pose_at(i), b, prev);
       if (!q) break;
       prev = *q;
-      if (i < 0) cut.approach.joints = *q, cut.approach.checked = true;
-      else if (static_cast<std::size_t>(i) >= n) cut.retract.joints = *q, cut.retract.checked = true;
-      else cut.waypoints[static_cast<std::size_t>(i)].joints = *q;
+      if (i < 0)
+        cut.approach.joints = *q, cut.approach.checked = true;
+      else if (static_cast<std::size_t>(i) >= n)
+        cut.retract.joints = *q, cut.retract.checked = true;
+      else
+        cut.waypoints[static_cast<std::size_t>(i)].joints = *q;
     }
     if (i > static_cast<long>(n)) {
       cut.branch = b;
@@ -65,8 +68,8 @@ Expected<void, PlanError> check_reach(Cut& cut, const PlanParams& prm, Joints& s
                    cut.approach.p.x(), cut.approach.p.y(), cut.approach.p.z());
     e.waypoint = -2;
   } else if (static_cast<std::size_t>(fail) >= n) {
-    e = make_error(PlanErrorCode::Unreachable, "cut %d: retract unreachable in IK branch %d held along the cut",
-                   cut.id, best_branch);
+    e = make_error(PlanErrorCode::Unreachable, "cut %d: retract unreachable in IK branch %d held along the cut", cut.id,
+                   best_branch);
     e.waypoint = -3;
   } else {
     const Vec3& p = cut.waypoints[static_cast<std::size_t>(fail)].tcp;
@@ -77,6 +80,25 @@ Expected<void, PlanError> check_reach(Cut& cut, const PlanParams& prm, Joints& s
   }
   e.cut = cut.id;
   return unexpected(e);
+}
+
+Expected<void, PlanError> check_transit(Cut& cut, const PlanParams& prm, Joints& seed) {
+  for (std::size_t i = 0; i < cut.via.size(); ++i) {
+    ToolPose& v = cut.via[i];
+    const auto pick = kin::inverse_nearest(prm.opw, prm.limits, flange_of(v.p, v.q, prm.tool), seed);
+    if (!pick) {
+      PlanError e =
+          make_error(PlanErrorCode::Unreachable, "cut %d: transit via-point %zu unreachable (TCP %.1f %.1f %.1f mm)",
+                     cut.id, i, v.p.x(), v.p.y(), v.p.z());
+      e.cut = cut.id;
+      e.waypoint = -4;
+      return unexpected(e);
+    }
+    v.joints = pick->q;
+    v.checked = true;
+    seed = pick->q;
+  }
+  return {};
 }
 
 }  // namespace ovicut::plan

@@ -16,4 +16,10 @@ namespace ovicut::plan {
 
 Expected<void, PlanError> check_reach(Cut& cut, const PlanParams& prm, Joints& seed);
 
+// The via-points of the move into `cut` (cut.via), in order from seed: each
+// the in-limit IK solution nearest the previous one (a move between cuts may
+// change branch). Fills each via's joints; the error names the cut and the
+// via-point.
+Expected<void, PlanError> check_transit(Cut& cut, const PlanParams& prm, Joints& seed);
+
 }  // namespace ovicut::plan

@@ -42,7 +42,8 @@ bool SurfacePath::build(std::span<const cloud::Point> cloud, const Vec3& c, cons
   if (!resample_polyline<Vec3>(line_, spacing_mm, path_)) return false;
   // Resampling interpolates between surface points; put the inner points
   // back on the surface (where a projection jumped, the chord left it).
-  for (std::size_t i = 1; i + 1 < path_.size(); ++i) path_[i] = band_[tree_.nearest(path_[i].cast<float>())].cast<double>();
+  for (std::size_t i = 1; i + 1 < path_.size(); ++i)
+    path_[i] = band_[tree_.nearest(path_[i].cast<float>())].cast<double>();
   if (path_.size() > cut.waypoints.capacity()) return false;
   // least-squares plane
   Vec3 mean = Vec3::Zero();
@@ -55,7 +56,8 @@ bool SurfacePath::build(std::span<const cloud::Point> cloud, const Vec3& c, cons
   for (const Vec3& p : path_) {
     Waypoint w;
     w.p = p;
-    const Eigen::Vector3f inside(static_cast<float>(centre.x()), static_cast<float>(centre.y()), static_cast<float>(p.z()));
+    const Eigen::Vector3f inside(static_cast<float>(centre.x()), static_cast<float>(centre.y()),
+                                 static_cast<float>(p.z()));
     Vec3 nrm = cloud::normal_at(tree_, p.cast<float>(), 16, inside).cast<double>();
     if (nrm.norm() < 0.5) {
       nrm = Vec3(p.x() - centre.x(), p.y() - centre.y(), 0);

@@ -109,7 +109,8 @@ void plan_transit(const Vec3& retract, const Vec3& retract_out, const Vec3& appr
     if (d > 1e-9 && d < total - 1e-9) passed[static_cast<std::size_t>(np++)] = {d, i};
   }
   for (int i = 1; i < np; ++i)  // insertion sort (at most 4)
-    for (int j = i; j > 0 && passed[static_cast<std::size_t>(j)].first < passed[static_cast<std::size_t>(j - 1)].first; --j)
+    for (int j = i; j > 0 && passed[static_cast<std::size_t>(j)].first < passed[static_cast<std::size_t>(j - 1)].first;
+         --j)
       std::swap(passed[static_cast<std::size_t>(j)], passed[static_cast<std::size_t>(j - 1)]);
   for (int k = 0; k < np; ++k) {
     const Eigen::Vector2d& c = corner[static_cast<std::size_t>(passed[static_cast<std::size_t>(k)].second)];

@@ -13,7 +13,7 @@
 namespace ovicut::cli {
 namespace {
 
-const std::vector<std::string> kCtlCommands = {"Reset", "Start", "Stop", "Hold", "Unhold",
+const std::vector<std::string> kCtlCommands = {"Reset",   "Start",     "Stop",  "Hold", "Unhold",
                                                "Suspend", "Unsuspend", "Abort", "Clear"};
 
 // A subcommand with the --config option every command takes.
@@ -42,11 +42,19 @@ int run(int argc, char** argv) {
   c_cal->add_option("--samples", cal.samples, "calibration sample file")->required()->type_name("FILE");
   c_cal->add_option("--out", cal.out, "calibration result (calib.json)")->required()->type_name("FILE");
   c_cal->add_option("--method", cal.method, "solver")->check(CLI::IsMember({"robust", "paper"}))->capture_default_str();
-  c_cal->add_option("--init", cal.init, "start of the paper method")->check(CLI::IsMember({"identity", "closed-form"}))->capture_default_str();
-  c_cal->add_option("--noise-rot-deg", cal.noise_rot_deg, "std of each measured pose's rotation, deg per axis (default: configuration)")
-      ->check(CLI::Range(0.0, 10.0))->type_name("R");
-  c_cal->add_option("--noise-mm", cal.noise_mm, "std of each measured pose's translation, mm per axis (default: configuration)")
-      ->check(CLI::Range(0.0, 100.0))->type_name("T");
+  c_cal->add_option("--init", cal.init, "start of the paper method")
+      ->check(CLI::IsMember({"identity", "closed-form"}))
+      ->capture_default_str();
+  c_cal
+      ->add_option("--noise-rot-deg", cal.noise_rot_deg,
+                   "std of each measured pose's rotation, deg per axis (default: configuration)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->type_name("R");
+  c_cal
+      ->add_option("--noise-mm", cal.noise_mm,
+                   "std of each measured pose's translation, mm per axis (default: configuration)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->type_name("T");
   c_cal->add_option("--svg", cal.svg, "draw the per-sample residuals")->type_name("FILE");
 
   PlanOptions plan;
@@ -59,25 +67,32 @@ int run(int argc, char** argv) {
 
   SimOptions sim;
   CLI::App* c_sim = add_command(app, "sim", "run the whole cell on simulated hardware", config_path);
-  c_sim->add_option("--carcasses", sim.carcasses, "carcasses to process")->check(CLI::Range(1, 1000000))->capture_default_str();
+  c_sim->add_option("--carcasses", sim.carcasses, "carcasses to process")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
   c_sim->add_option("--fault", sim.fault, "inject a simulator fault ('list' lists them)")->type_name("NAME");
   c_sim->add_option("--report", sim.report, "write the simulation report (JSON)")->type_name("FILE");
-  c_sim->add_option("--valve-terminal", sim.valve_terminal, "use an external Modbus TCP valve terminal")->type_name("HOST:PORT");
+  c_sim->add_option("--valve-terminal", sim.valve_terminal, "use an external Modbus TCP valve terminal")
+      ->type_name("HOST:PORT");
   c_sim->add_flag("--realtime", sim.realtime, "run simulated time at wall-clock speed");
   c_sim->add_flag("--calibrate", sim.calibrate, "run the calibration mode before production");
-  c_sim->add_option("--out", sim.out_dir, "folder for each carcass's plan (JSON, SVG, RAPID)")->type_name("DIR")->capture_default_str();
+  c_sim->add_option("--out", sim.out_dir, "folder for each carcass's plan (JSON, SVG, RAPID)")
+      ->type_name("DIR")
+      ->capture_default_str();
 
   RunOptions run_opts;
   CLI::App* c_run = add_command(app, "run", "run the real cell", config_path);
 
   SimValveTerminalOptions vt;
-  CLI::App* c_vt = add_command(app, "sim-valve-terminal", "the valve-terminal simulator alone (Modbus TCP on 127.0.0.1)", config_path);
+  CLI::App* c_vt = add_command(app, "sim-valve-terminal",
+                               "the valve-terminal simulator alone (Modbus TCP on 127.0.0.1)", config_path);
   c_vt->add_option("--port", vt.port, "TCP port on 127.0.0.1")->required()->check(CLI::Range(0, 65535));
   c_vt->add_option("--fault", vt.fault, "inject a fault")->type_name("NAME");
 
   CtlOptions ctl;
   CLI::App* c_ctl = add_command(app, "ctl", "send a command to the running controller", config_path);
-  c_ctl->add_option("COMMAND", ctl.command, "Reset, Start, Stop, Hold, Unhold, Suspend, Unsuspend, Abort or Clear")->required();
+  c_ctl->add_option("COMMAND", ctl.command, "Reset, Start, Stop, Hold, Unhold, Suspend, Unsuspend, Abort or Clear")
+      ->required();
 
   StatusOptions status;
   CLI::App* c_status = add_command(app, "status", "print the running controller's state", config_path);

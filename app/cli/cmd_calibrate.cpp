@@ -41,8 +41,8 @@ int run_calibrate(const config::CellConfig& cfg, const CalibrateOptions& o) {
   const std::size_t need = robust ? calib::kMinSamplesRobust : calib::min_samples_paper(init);
   const std::size_t cap = static_cast<std::size_t>(std::max(0, cfg.capacity.max_calibration_samples));
   auto samples = std::make_unique<calib::SampleSet>();
-  auto rd = app::read_sample_file(o.samples, need, cap, "method " + o.method + (robust ? "" : " --init " + o.init),
-                                  *samples);
+  auto rd =
+      app::read_sample_file(o.samples, need, cap, "method " + o.method + (robust ? "" : " --init " + o.init), *samples);
   if (!rd) throw InputError(rd.error());
 
   const calib::NoiseModel nm{deg2rad(noise_deg), noise_mm};
@@ -78,7 +78,8 @@ int run_calibrate(const config::CellConfig& cfg, const CalibrateOptions& o) {
   if (auto w = app::write_calib_json(o.out, file); !w) throw EnvironmentError(w.error());
   if (!o.svg.empty()) {
     const std::string title = "ovicut calibrate (" + o.method + "): " + o.samples;
-    if (auto w = app::write_file_atomically(o.svg, app::residual_svg(file, title)); !w) throw EnvironmentError(w.error());
+    if (auto w = app::write_file_atomically(o.svg, app::residual_svg(file, title)); !w)
+      throw EnvironmentError(w.error());
   }
 
   std::printf("calibrate: method %s, %zu samples read, %zu used, %zu outliers\n", o.method.c_str(), samples->size(),
@@ -96,8 +97,8 @@ int run_calibrate(const config::CellConfig& cfg, const CalibrateOptions& o) {
     std::printf("solve time: %lld us (%d Levenberg-Marquardt iterations)\n", static_cast<long long>(us), r.iterations);
   else
     std::printf("solve time: %lld us (%s after %d iterations, gradient norm %.3g, objective %.3g)\n",
-                static_cast<long long>(us), r.converged ? "converged" : "NOT converged", r.iterations,
-                r.gradient_norm, r.objective);
+                static_cast<long long>(us), r.converged ? "converged" : "NOT converged", r.iterations, r.gradient_norm,
+                r.objective);
   if (!robust && !r.converged)
     std::fprintf(stderr, "%s: warning: method paper did not converge after %d iterations (gradient norm %.3g)\n",
                  o.samples.c_str(), r.iterations, r.gradient_norm);

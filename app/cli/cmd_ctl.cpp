@@ -37,8 +37,7 @@ int run_ctl(const config::CellConfig& cfg, const CtlOptions& o) {
       std::cerr << "ovicut ctl: no controller running (nothing listens on " << path << ")\n";
       return kExitEnvironment;
     case app::ControlSendResult::Timeout:
-      std::cerr << "ovicut ctl: the controller on " << path << " did not answer within "
-                << kTimeoutMs / 1000 << " s\n";
+      std::cerr << "ovicut ctl: the controller on " << path << " did not answer within " << kTimeoutMs / 1000 << " s\n";
       return kExitEnvironment;
     case app::ControlSendResult::IoError:
       std::cerr << "ovicut ctl: " << reply << "\n";

@@ -65,7 +65,8 @@ int run_plan(const config::CellConfig& cfg, const PlanOptions& o) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (auto w = app::write_file_atomic(o.out, app::plan_json_text(p, ms)); !w) throw EnvironmentError(w.error().what);
   if (!o.svg.empty()) {
-    if (auto w = app::write_file_atomic(o.svg, app::plan_svg_text(p, planner->filtered(), "ovicut plan: " + o.scans)); !w)
+    if (auto w = app::write_file_atomic(o.svg, app::plan_svg_text(p, planner->filtered(), "ovicut plan: " + o.scans));
+        !w)
       throw EnvironmentError(w.error().what);
   }
   if (!o.rapid.empty()) {
@@ -73,10 +74,10 @@ int run_plan(const config::CellConfig& cfg, const PlanOptions& o) {
     ro.tool = cfg.cutter.tool;
     ro.speed_mm_s = cfg.cut_robot.speed_mm_s;
     ro.zone_mm = cfg.cut_robot.zone_mm;
-    if (auto w = app::write_file_atomic(o.rapid, app::plan_rapid_text(p, ro)); !w) throw EnvironmentError(w.error().what);
+    if (auto w = app::write_file_atomic(o.rapid, app::plan_rapid_text(p, ro)); !w)
+      throw EnvironmentError(w.error().what);
   }
-  if (tty)
-    std::fprintf(stderr, "plan: %zu points in, %zu used, 7 cuts, %.1f ms\n", p.points_in, p.points_used, ms);
+  if (tty) std::fprintf(stderr, "plan: %zu points in, %zu used, 7 cuts, %.1f ms\n", p.points_in, p.points_used, ms);
   return kExitOk;
 }
 

@@ -39,8 +39,14 @@ void on_signal(int) { g_stop.store(true); }
 // cutting blind (docs/cell.md).
 class UnavailableScanner final : public hal::Scanner {
  public:
-  bool trigger(cloud::PointCloud&) override { state_ = hal::ScanState::Failed; return true; }
-  bool trigger_target() override { state_ = hal::ScanState::Failed; return true; }
+  bool trigger(cloud::PointCloud&) override {
+    state_ = hal::ScanState::Failed;
+    return true;
+  }
+  bool trigger_target() override {
+    state_ = hal::ScanState::Failed;
+    return true;
+  }
   hal::ScanState poll() override { return state_; }
   [[nodiscard]] Pose target() const override { return Pose{}; }
   void acknowledge() override { state_ = hal::ScanState::Idle; }
@@ -112,8 +118,10 @@ int run_run(const config::CellConfig& cfg, const RunOptions&) {
   app::JournalObserver obs(journal, &none);
   app::Cell cell(cfg, vt, *scan_bus, *cut_bus, scanner, planner, obs);
   cell.set_calibration(X, Y, calib_ok);
-  if (recovered->carcass_in_cell) cell.recover_unknown_carcass(recovered->carcass_id);
-  else if (recovered->last_carcass_id > 0) cell.set_next_carcass_id(recovered->last_carcass_id + 1);
+  if (recovered->carcass_in_cell)
+    cell.recover_unknown_carcass(recovered->carcass_id);
+  else if (recovered->last_carcass_id > 0)
+    cell.set_next_carcass_id(recovered->last_carcass_id + 1);
 
   app::StatusPublisher status;
   app::StatusFileWriter status_writer(status, cfg.paths.status);

@@ -36,7 +36,8 @@ SimFault parse_fault(const std::string& arg) {
         found = true;
       }
     }
-    if (!found) throw InputError("ovicut sim: --fault: unknown phase \"" + ph + "\" (expected e.g. scan_move, cut_run)");
+    if (!found)
+      throw InputError("ovicut sim: --fault: unknown phase \"" + ph + "\" (expected e.g. scan_move, cut_run)");
   }
   return f;
 }
@@ -64,7 +65,8 @@ std::string report_json(const SimRunResult& r) {
 
 int run_sim(const config::CellConfig& cfg, const SimOptions& o) {
   if (o.fault == "list") {
-    for (const auto& n : sim_fault_names()) std::cout << n << "  (injected in " << app::to_string(default_fault_phase(n)) << ")\n";
+    for (const auto& n : sim_fault_names())
+      std::cout << n << "  (injected in " << app::to_string(default_fault_phase(n)) << ")\n";
     return kExitOk;
   }
   if (o.calibrate) {
@@ -84,7 +86,8 @@ int run_sim(const config::CellConfig& cfg, const SimOptions& o) {
   ro.progress = true;
   if (!o.valve_terminal.empty()) {
     const auto colon = o.valve_terminal.rfind(':');
-    if (colon == std::string::npos) throw InputError("ovicut sim: --valve-terminal: expected HOST:PORT, got \"" + o.valve_terminal + "\"");
+    if (colon == std::string::npos)
+      throw InputError("ovicut sim: --valve-terminal: expected HOST:PORT, got \"" + o.valve_terminal + "\"");
     ro.valve_terminal = SimValveTerminal::External;
     ro.external_host = o.valve_terminal.substr(0, colon);
     ro.external_port = std::stoi(o.valve_terminal.substr(colon + 1));
@@ -104,15 +107,17 @@ int run_sim(const config::CellConfig& cfg, const SimOptions& o) {
       ++done;
     }
   }
-  std::printf("ovicut sim: %zu carcass(es), %d completed, %zu aborted; cycle time mean %.1f s, max %.1f s; "
-              "%.1f s simulated in %.1f s; interlock violations %llu; end state %s\n",
-              r.carcasses.size(), done, r.carcasses.size() - static_cast<std::size_t>(done), done ? sum / done : 0.0, mx,
-              r.sim_seconds, r.wall_seconds, static_cast<unsigned long long>(r.interlock_violations), r.end_state.c_str());
+  std::printf(
+      "ovicut sim: %zu carcass(es), %d completed, %zu aborted; cycle time mean %.1f s, max %.1f s; "
+      "%.1f s simulated in %.1f s; interlock violations %llu; end state %s\n",
+      r.carcasses.size(), done, r.carcasses.size() - static_cast<std::size_t>(done), done ? sum / done : 0.0, mx,
+      r.sim_seconds, r.wall_seconds, static_cast<unsigned long long>(r.interlock_violations), r.end_state.c_str());
   for (const auto& [code, n] : alarm_counts) std::printf("  alarm %s x%d\n", code.c_str(), n);
   for (const auto& v : r.violations) std::printf("  violation %s\n", v.c_str());
   std::printf("  plans, calib.json and the journal are in %s/\n", o.out_dir.c_str());
   if (!o.report.empty()) {
-    if (auto w = app::write_file_atomically(o.report, report_json(r)); !w) throw EnvironmentError("ovicut sim: " + w.error());
+    if (auto w = app::write_file_atomically(o.report, report_json(r)); !w)
+      throw EnvironmentError("ovicut sim: " + w.error());
   }
   return r.ok ? kExitOk : kExitFailed;
 }

@@ -64,7 +64,8 @@ int run_sim_valve_terminal(const config::CellConfig& cfg, const SimValveTerminal
     if (fault) server.with_model([&](sim::ValveTerminalModel& m) { m.inject(*fault, 0); });
     auto port = server.start();
     if (!port) {
-      std::fprintf(stderr, "sim-valve-terminal: cannot listen on 127.0.0.1:%d: %s\n", o.port, std::strerror(port.error()));
+      std::fprintf(stderr, "sim-valve-terminal: cannot listen on 127.0.0.1:%d: %s\n", o.port,
+                   std::strerror(port.error()));
       rc = kExitEnvironment;
     } else {
       std::printf("sim-valve-terminal: listening on 127.0.0.1:%u (fault %s)\n", static_cast<unsigned>(*port),

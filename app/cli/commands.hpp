@@ -13,11 +13,11 @@ namespace ovicut::cli {
 struct CalibrateOptions {
   std::string samples;
   std::string out;
-  std::string method = "robust";     // robust | paper
-  std::string init = "identity";     // identity | closed-form (paper only)
+  std::string method = "robust";        // robust | paper
+  std::string init = "identity";        // identity | closed-form (paper only)
   std::optional<double> noise_rot_deg;  // default: configuration priors
   std::optional<double> noise_mm;
-  std::string svg;                   // empty: none
+  std::string svg;  // empty: none
 };
 int run_calibrate(const config::CellConfig& cfg, const CalibrateOptions& o);
 
@@ -32,11 +32,11 @@ int run_plan(const config::CellConfig& cfg, const PlanOptions& o);
 
 struct SimOptions {
   int carcasses = 1;
-  std::string fault;           // empty: none; "list": list the faults
+  std::string fault;  // empty: none; "list": list the faults
   std::string report;
   std::string valve_terminal;  // HOST:PORT of an external terminal
   bool realtime = false;
-  bool calibrate = false;      // run the calibration mode first
+  bool calibrate = false;  // run the calibration mode first
   std::string out_dir = "ovicut-out";
 };
 int run_sim(const config::CellConfig& cfg, const SimOptions& o);

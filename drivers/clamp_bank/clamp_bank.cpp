@@ -6,36 +6,54 @@ namespace ovicut::drivers {
 
 const char* to_string(ClampState s) {
   switch (s) {
-    case ClampState::Unknown: return "unknown";
-    case ClampState::Open: return "open";
-    case ClampState::Closing: return "closing";
-    case ClampState::Closed: return "closed";
-    case ClampState::Opening: return "opening";
-    case ClampState::Fault: return "fault";
+    case ClampState::Unknown:
+      return "unknown";
+    case ClampState::Open:
+      return "open";
+    case ClampState::Closing:
+      return "closing";
+    case ClampState::Closed:
+      return "closed";
+    case ClampState::Opening:
+      return "opening";
+    case ClampState::Fault:
+      return "fault";
   }
   return "?";
 }
 
 const char* to_string(ClampFault f) {
   switch (f) {
-    case ClampFault::None: return "none";
-    case ClampFault::StrokeTimeout: return "stroke timeout";
-    case ClampFault::SensorDisagree: return "sensor disagree";
-    case ClampFault::PressureLow: return "pressure low";
-    case ClampFault::SupplyLow: return "supply low";
-    case ClampFault::TerminalLost: return "terminal lost";
+    case ClampFault::None:
+      return "none";
+    case ClampFault::StrokeTimeout:
+      return "stroke timeout";
+    case ClampFault::SensorDisagree:
+      return "sensor disagree";
+    case ClampFault::PressureLow:
+      return "pressure low";
+    case ClampFault::SupplyLow:
+      return "supply low";
+    case ClampFault::TerminalLost:
+      return "terminal lost";
   }
   return "?";
 }
 
 const char* alarm_code(ClampFault f) {
   switch (f) {
-    case ClampFault::None: return "";
-    case ClampFault::StrokeTimeout: return "CLAMP_TIMEOUT";
-    case ClampFault::SensorDisagree: return "CLAMP_SENSOR_DISAGREE";
-    case ClampFault::PressureLow: return "PRESSURE_LOW";
-    case ClampFault::SupplyLow: return "SUPPLY_LOW";
-    case ClampFault::TerminalLost: return "VALVE_TERMINAL_LOST";
+    case ClampFault::None:
+      return "";
+    case ClampFault::StrokeTimeout:
+      return "CLAMP_TIMEOUT";
+    case ClampFault::SensorDisagree:
+      return "CLAMP_SENSOR_DISAGREE";
+    case ClampFault::PressureLow:
+      return "PRESSURE_LOW";
+    case ClampFault::SupplyLow:
+      return "SUPPLY_LOW";
+    case ClampFault::TerminalLost:
+      return "VALVE_TERMINAL_LOST";
   }
   return "";
 }
@@ -56,9 +74,7 @@ void ClampBank::reset_faults() {
   pending_ = Command::None;
 }
 
-bool ClampBank::any_fault() const {
-  return c_[0].state == ClampState::Fault || c_[1].state == ClampState::Fault;
-}
+bool ClampBank::any_fault() const { return c_[0].state == ClampState::Fault || c_[1].state == ClampState::Fault; }
 ClampFault ClampBank::first_fault() const { return c_[0].fault != ClampFault::None ? c_[0].fault : c_[1].fault; }
 bool ClampBank::all_closed() const { return c_[0].state == ClampState::Closed && c_[1].state == ClampState::Closed; }
 bool ClampBank::all_open() const { return c_[0].state == ClampState::Open && c_[1].state == ClampState::Open; }
@@ -107,8 +123,10 @@ void ClampBank::step_clamp(Clamp& c, int i, hal::Nanos now, const VtInputs& in, 
 
   // A command the clamp already satisfies pulses anyway unless this bank's last pulse
   // went that way: after start-up or a fault the spool may sit the other way.
-  const bool close_done = (c.state == ClampState::Closed || c.state == ClampState::Closing) && c.last_pulse == Command::Close;
-  const bool open_done = (c.state == ClampState::Open || c.state == ClampState::Opening) && c.last_pulse == Command::Open;
+  const bool close_done =
+      (c.state == ClampState::Closed || c.state == ClampState::Closing) && c.last_pulse == Command::Close;
+  const bool open_done =
+      (c.state == ClampState::Open || c.state == ClampState::Opening) && c.last_pulse == Command::Open;
   if (cmd == Command::Close && !close_done) {
     if (!supply_ok_) return set_fault(c, ClampFault::SupplyLow, now);
     c.state = ClampState::Closing;

@@ -74,7 +74,7 @@ class ClampBank {
   [[nodiscard]] hal::Nanos fault_time(int i) const { return c_[idx(i)].fault_at; }
   [[nodiscard]] bool any_fault() const;
   [[nodiscard]] ClampFault first_fault() const;  // clamp 1's if faulted, else clamp 2's
-  [[nodiscard]] bool all_closed() const;  // both Closed (switch confirmed, pressure reached)
+  [[nodiscard]] bool all_closed() const;         // both Closed (switch confirmed, pressure reached)
   [[nodiscard]] bool all_open() const;
   // Both clamps Closed and their pressure at or above the minimum in the last step.
   [[nodiscard]] bool pressure_ok() const;
@@ -87,8 +87,8 @@ class ClampBank {
     ClampState state = ClampState::Unknown;
     ClampFault fault = ClampFault::None;
     hal::Nanos fault_at = 0;
-    hal::Nanos move_start = 0;    // pulse start
-    hal::Nanos switch_at = -1;    // closed switch made (Closing), -1 until then
+    hal::Nanos move_start = 0;  // pulse start
+    hal::Nanos switch_at = -1;  // closed switch made (Closing), -1 until then
     bool pulse_close = false, pulse_open = false;
     bool pressure_ok = false;
     Command last_pulse = Command::None;  // None: spool position not known

@@ -6,8 +6,7 @@ std::uint8_t crc8(const std::uint8_t* data, std::size_t n) {
   std::uint8_t c = 0xFF;
   for (std::size_t i = 0; i < n; ++i) {
     c = static_cast<std::uint8_t>(c ^ data[i]);
-    for (int b = 0; b < 8; ++b)
-      c = static_cast<std::uint8_t>((c & 0x80u) ? ((c << 1) ^ 0x2Fu) : (c << 1));
+    for (int b = 0; b < 8; ++b) c = static_cast<std::uint8_t>((c & 0x80u) ? ((c << 1) ^ 0x2Fu) : (c << 1));
   }
   return static_cast<std::uint8_t>(c ^ 0xFFu);
 }

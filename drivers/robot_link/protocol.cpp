@@ -8,8 +8,8 @@ namespace {
 using Bytes = std::array<std::uint8_t, 8>;
 
 std::uint8_t frame_crc(std::uint32_t id, const Bytes& d) {
-  const std::array<std::uint8_t, 9> buf{static_cast<std::uint8_t>(id >> 8), static_cast<std::uint8_t>(id),
-                                        d[0], d[1], d[2], d[3], d[4], d[5], d[6]};
+  const std::array<std::uint8_t, 9> buf{
+      static_cast<std::uint8_t>(id >> 8), static_cast<std::uint8_t>(id), d[0], d[1], d[2], d[3], d[4], d[5], d[6]};
   return crc8(buf.data(), buf.size());
 }
 
@@ -63,15 +63,24 @@ std::optional<Function> LinkIds::function_of(const hal::CanFrame& f) const {
 
 const char* to_string(RobotCommand c) {
   switch (c) {
-    case RobotCommand::None: return "None";
-    case RobotCommand::GoScanPose: return "GoScanPose";
-    case RobotCommand::GoCalibPose: return "GoCalibPose";
-    case RobotCommand::RunPath: return "RunPath";
-    case RobotCommand::Park: return "Park";
-    case RobotCommand::Sterilise: return "Sterilise";
-    case RobotCommand::Stop: return "Stop";
-    case RobotCommand::ResetFault: return "ResetFault";
-    case RobotCommand::RequestPose: return "RequestPose";
+    case RobotCommand::None:
+      return "None";
+    case RobotCommand::GoScanPose:
+      return "GoScanPose";
+    case RobotCommand::GoCalibPose:
+      return "GoCalibPose";
+    case RobotCommand::RunPath:
+      return "RunPath";
+    case RobotCommand::Park:
+      return "Park";
+    case RobotCommand::Sterilise:
+      return "Sterilise";
+    case RobotCommand::Stop:
+      return "Stop";
+    case RobotCommand::ResetFault:
+      return "ResetFault";
+    case RobotCommand::RequestPose:
+      return "RequestPose";
   }
   return "?";
 }
@@ -200,7 +209,8 @@ DecodeResult decode(const hal::CanFrame& f, const LinkIds& ids, PathControlFrame
       m.op = PathOp::Abort;
       if (!zero(d, 3, 6)) return DecodeResult::BadField;
       break;
-    default: return DecodeResult::BadField;
+    default:
+      return DecodeResult::BadField;
   }
   out = m;
   return DecodeResult::Ok;

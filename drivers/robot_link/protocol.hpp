@@ -66,7 +66,14 @@ constexpr int kMaxCommandCode = 8;
 }
 
 enum class AckResult : std::uint8_t {
-  Accepted = 0, Busy = 1, NotReady = 2, BadArgument = 3, Faulted = 4, NoPath = 5, Unknown = 6, Refused = 7,
+  Accepted = 0,
+  Busy = 1,
+  NotReady = 2,
+  BadArgument = 3,
+  Faulted = 4,
+  NoPath = 5,
+  Unknown = 6,
+  Refused = 7,
 };
 constexpr int kMaxAckResult = 7;
 
@@ -83,7 +90,7 @@ enum class FaultCode : std::uint8_t {
 
 // Status word (Status byte 1).
 namespace status_bit {
-constexpr std::uint8_t kReady = 1u << 0;       // auto mode, motors on, program running, no fault
+constexpr std::uint8_t kReady = 1u << 0;  // auto mode, motors on, program running, no fault
 constexpr std::uint8_t kMoving = 1u << 1;
 constexpr std::uint8_t kInPosition = 1u << 2;  // standing at the last commanded target
 constexpr std::uint8_t kInSafeZone = 1u << 3;  // at the park pose: out of the other robot's way
@@ -106,12 +113,12 @@ struct AckFrame {
   std::uint8_t session = 0;
 };
 struct StatusFrame {
-  std::uint8_t counter = 0;   // +1 per frame sent
-  std::uint8_t bits = 0;      // status_bit
+  std::uint8_t counter = 0;     // +1 per frame sent
+  std::uint8_t bits = 0;        // status_bit
   std::uint8_t fault_code = 0;  // 0 iff the fault bit is clear
-  std::uint8_t last_seq = 0;  // last command seq accepted (0: none)
-  std::uint8_t target = 0;    // scan/calib pose index or path id of the last motion
-  std::uint16_t progress = 0; // waypoints of the running/last path reached
+  std::uint8_t last_seq = 0;    // last command seq accepted (0: none)
+  std::uint8_t target = 0;      // scan/calib pose index or path id of the last motion
+  std::uint16_t progress = 0;   // waypoints of the running/last path reached
 };
 struct ControllerHeartbeatFrame {
   std::uint8_t counter = 0;
@@ -129,7 +136,13 @@ struct PathControlFrame {
 };
 
 enum class PathResult : std::uint8_t {
-  Accepted = 0, CrcMismatch = 1, CountMismatch = 2, Sequence = 3, Capacity = 4, Busy = 5, NoBegin = 6,
+  Accepted = 0,
+  CrcMismatch = 1,
+  CountMismatch = 2,
+  Sequence = 3,
+  Capacity = 4,
+  Busy = 5,
+  NoBegin = 6,
 };
 constexpr int kMaxPathResult = 6;
 struct PathAckFrame {

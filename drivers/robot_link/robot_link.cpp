@@ -8,23 +8,34 @@ using namespace link;
 
 const char* to_string(LinkError e) {
   switch (e) {
-    case LinkError::None: return "none";
-    case LinkError::RefusedByGate: return "refused by the interlocks";
-    case LinkError::Busy: return "busy";
-    case LinkError::NotConnected: return "robot heartbeat lost";
-    case LinkError::BadArgument: return "bad argument";
-    case LinkError::PathNotAcked: return "path not acknowledged";
-    case LinkError::PathTooLong: return "path too long";
-    case LinkError::AckTimeout: return "no acknowledgement";
-    case LinkError::RobotRefused: return "refused by the robot";
-    case LinkError::PathRejected: return "path refused by the robot";
-    case LinkError::SendFailed: return "bus error";
+    case LinkError::None:
+      return "none";
+    case LinkError::RefusedByGate:
+      return "refused by the interlocks";
+    case LinkError::Busy:
+      return "busy";
+    case LinkError::NotConnected:
+      return "robot heartbeat lost";
+    case LinkError::BadArgument:
+      return "bad argument";
+    case LinkError::PathNotAcked:
+      return "path not acknowledged";
+    case LinkError::PathTooLong:
+      return "path too long";
+    case LinkError::AckTimeout:
+      return "no acknowledgement";
+    case LinkError::RobotRefused:
+      return "refused by the robot";
+    case LinkError::PathRejected:
+      return "path refused by the robot";
+    case LinkError::SendFailed:
+      return "bus error";
   }
   return "?";
 }
 
-RobotLink::RobotLink(const config::RobotLinkConfig& cfg, hal::CanBus& bus, CommandGate& gate,
-                     std::size_t path_capacity, std::uint8_t session)
+RobotLink::RobotLink(const config::RobotLinkConfig& cfg, hal::CanBus& bus, CommandGate& gate, std::size_t path_capacity,
+                     std::uint8_t session)
     : cfg_(cfg), bus_(bus), gate_(gate), session_(session) {
   ids_.base = static_cast<std::uint32_t>(cfg.frame_base_id);
   ids_.node = static_cast<std::uint8_t>(cfg.node_id);
@@ -33,17 +44,24 @@ RobotLink::RobotLink(const config::RobotLinkConfig& cfg, hal::CanBus& bus, Comma
     path_capacity = static_cast<std::size_t>(kMaxWaypointsOnWire);
   path_.resize(path_capacity);
   // Only this link's robot-to-controller frames.
-  const hal::CanFilter filters[] = {
-      {ids_.id(Function::Ack), 0x7FF, false},  {ids_.id(Function::Status), 0x7FF, false},
-      {ids_.id(Function::PathAck), 0x7FF, false}, {ids_.id(Function::Pose), 0x7FF, false}};
+  const hal::CanFilter filters[] = {{ids_.id(Function::Ack), 0x7FF, false},
+                                    {ids_.id(Function::Status), 0x7FF, false},
+                                    {ids_.id(Function::PathAck), 0x7FF, false},
+                                    {ids_.id(Function::Pose), 0x7FF, false}};
   bus_.set_filters(filters);
 }
 
 bool RobotLink::transmit(const hal::CanFrame& f) {
   switch (bus_.send(f)) {
-    case hal::SendResult::Sent: ++counters_.tx_frames; return true;
-    case hal::SendResult::NoRoom: ++counters_.tx_no_room; return false;
-    case hal::SendResult::Error: ++counters_.tx_errors; return false;
+    case hal::SendResult::Sent:
+      ++counters_.tx_frames;
+      return true;
+    case hal::SendResult::NoRoom:
+      ++counters_.tx_no_room;
+      return false;
+    case hal::SendResult::Error:
+      ++counters_.tx_errors;
+      return false;
   }
   return false;
 }
@@ -162,8 +180,7 @@ void RobotLink::on_pose(const PoseFrame& m) {
   } else if (m.pose_seq != pose_seq_ || m.part != pose_next_part_) {
     // A duplicate of the part just taken is harmless; anything else out of
     // order spoils the message.
-    if (!(m.pose_seq == pose_seq_ && m.part + 1 == pose_next_part_ &&
-          pose_parts_[m.part] == m.value))
+    if (!(m.pose_seq == pose_seq_ && m.part + 1 == pose_next_part_ && pose_parts_[m.part] == m.value))
       pose_next_part_ = 0xFF;
     ++counters_.rx_stale;
     return;
@@ -222,8 +239,8 @@ void RobotLink::step_download() {
     } else if (cursor_ < end_at) {
       const std::size_t k = cursor_ - 1;
       const std::size_t wp = k / kElements, el = k % kElements;
-      f = encode(ids_, PathDataFrame{static_cast<std::uint16_t>(wp), static_cast<std::uint8_t>(el),
-                                     path_[wp][el], transfer_});
+      f = encode(
+          ids_, PathDataFrame{static_cast<std::uint16_t>(wp), static_cast<std::uint8_t>(el), path_[wp][el], transfer_});
     } else {
       f = encode(ids_, PathControlFrame{PathOp::End, transfer_, static_cast<std::uint8_t>(path_id_), 0, path_crc_});
     }
@@ -271,20 +288,47 @@ void RobotLink::handle(const hal::CanFrame& f) {
   }
   auto tally = [this](DecodeResult r) {
     switch (r) {
-      case DecodeResult::Ok: return true;
-      case DecodeResult::NotOurs: ++counters_.rx_foreign; break;
-      case DecodeResult::BadFormat: ++counters_.rx_bad_format; break;
-      case DecodeResult::BadCrc: ++counters_.rx_bad_crc; break;
-      case DecodeResult::BadField: ++counters_.rx_bad_field; break;
+      case DecodeResult::Ok:
+        return true;
+      case DecodeResult::NotOurs:
+        ++counters_.rx_foreign;
+        break;
+      case DecodeResult::BadFormat:
+        ++counters_.rx_bad_format;
+        break;
+      case DecodeResult::BadCrc:
+        ++counters_.rx_bad_crc;
+        break;
+      case DecodeResult::BadField:
+        ++counters_.rx_bad_field;
+        break;
     }
     return false;
   };
   switch (*fn) {
-    case Function::Status: { StatusFrame m; if (tally(decode(f, ids_, m))) on_status(m); break; }
-    case Function::Ack: { AckFrame m; if (tally(decode(f, ids_, m))) on_ack(m); break; }
-    case Function::Pose: { PoseFrame m; if (tally(decode(f, ids_, m))) on_pose(m); break; }
-    case Function::PathAck: { PathAckFrame m; if (tally(decode(f, ids_, m))) on_path_ack(m); break; }
-    default: ++counters_.rx_foreign; break;  // controller-to-robot frames (another controller?)
+    case Function::Status: {
+      StatusFrame m;
+      if (tally(decode(f, ids_, m))) on_status(m);
+      break;
+    }
+    case Function::Ack: {
+      AckFrame m;
+      if (tally(decode(f, ids_, m))) on_ack(m);
+      break;
+    }
+    case Function::Pose: {
+      PoseFrame m;
+      if (tally(decode(f, ids_, m))) on_pose(m);
+      break;
+    }
+    case Function::PathAck: {
+      PathAckFrame m;
+      if (tally(decode(f, ids_, m))) on_path_ack(m);
+      break;
+    }
+    default:
+      ++counters_.rx_foreign;
+      break;  // controller-to-robot frames (another controller?)
   }
 }
 

@@ -79,23 +79,23 @@ enum class DownloadState { Idle, Sending, Acked, Rejected };
 
 enum class LinkError {
   None,
-  RefusedByGate,     // the interlocks said no
-  Busy,              // a command is still awaiting its ack / a download is running
-  NotConnected,      // heartbeat lost or never seen
-  BadArgument,       // negative argument, bad path point
-  PathNotAcked,      // RunPath j without an acknowledged download of j
-  PathTooLong,       // more waypoints than reserved
-  AckTimeout,        // no ack after all retries
-  RobotRefused,      // the robot answered with a refusal (see last_ack_result())
-  PathRejected,      // the robot refused the download (see path_result())
-  SendFailed,        // the bus answered Error
+  RefusedByGate,  // the interlocks said no
+  Busy,           // a command is still awaiting its ack / a download is running
+  NotConnected,   // heartbeat lost or never seen
+  BadArgument,    // negative argument, bad path point
+  PathNotAcked,   // RunPath j without an acknowledged download of j
+  PathTooLong,    // more waypoints than reserved
+  AckTimeout,     // no ack after all retries
+  RobotRefused,   // the robot answered with a refusal (see last_ack_result())
+  PathRejected,   // the robot refused the download (see path_result())
+  SendFailed,     // the bus answered Error
 };
 [[nodiscard]] const char* to_string(LinkError e);
 
 struct LinkCounters {
   std::uint64_t rx_frames = 0, rx_accepted = 0, rx_bad_crc = 0, rx_bad_format = 0, rx_bad_field = 0;
-  std::uint64_t rx_stale = 0;      // duplicates, reordered, unmatched acks
-  std::uint64_t rx_foreign = 0;    // not this link's ids, error frames
+  std::uint64_t rx_stale = 0;    // duplicates, reordered, unmatched acks
+  std::uint64_t rx_foreign = 0;  // not this link's ids, error frames
   std::uint64_t tx_frames = 0, tx_no_room = 0, tx_errors = 0;
   std::uint64_t retries = 0, heartbeat_losses = 0;
 };
@@ -105,8 +105,8 @@ class RobotLink {
   // path_capacity: waypoints reserved (0: the config's default 400, see
   // CapacityConfig::max_waypoints_per_cut). `session`: 1..255, 0 derives it
   // from the first step's time. The bus and gate must outlive the link.
-  RobotLink(const config::RobotLinkConfig& cfg, hal::CanBus& bus, CommandGate& gate,
-            std::size_t path_capacity = 0, std::uint8_t session = 0);
+  RobotLink(const config::RobotLinkConfig& cfg, hal::CanBus& bus, CommandGate& gate, std::size_t path_capacity = 0,
+            std::uint8_t session = 0);
 
   void step(hal::Nanos now);
 
@@ -142,7 +142,10 @@ class RobotLink {
   [[nodiscard]] hal::Nanos now() const { return now_; }
 
  private:
-  bool fail(LinkError e) { error_ = e; return false; }
+  bool fail(LinkError e) {
+    error_ = e;
+    return false;
+  }
   bool transmit(const hal::CanFrame& f);
   bool send_command_frame();
   void handle(const hal::CanFrame& f);
@@ -171,7 +174,7 @@ class RobotLink {
     std::int32_t arg = 0;
     std::uint8_t seq = 0;
     hal::Nanos sent_at = 0;
-    int attempts = 0;   // frames sent
+    int attempts = 0;     // frames sent
     bool unsent = false;  // the bus had no room: send on the next step
   } cmd_;
   std::uint8_t next_seq_ = 1;
@@ -188,7 +191,7 @@ class RobotLink {
   int path_id_ = -1;
   std::uint8_t transfer_ = 0;
   std::uint32_t path_crc_ = 0;
-  std::size_t cursor_ = 0;      // 0: Begin, 1..n*7: data, n*7+1: End, then wait
+  std::size_t cursor_ = 0;  // 0: Begin, 1..n*7: data, n*7+1: End, then wait
   hal::Nanos end_sent_at_ = 0;
   int end_attempts_ = 0;
   DownloadState download_ = DownloadState::Idle;

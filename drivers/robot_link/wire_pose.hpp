@@ -11,9 +11,7 @@ namespace ovicut::drivers::link {
 
 // nullopt when a coordinate is beyond +-2147 m or q is not finite / zero.
 [[nodiscard]] std::optional<WireWaypoint> to_wire(const Vec3& p_mm, const Quat& q);
-[[nodiscard]] inline std::optional<WireWaypoint> to_wire(const Pose& pose) {
-  return to_wire(pose.t, Quat(pose.R));
-}
+[[nodiscard]] inline std::optional<WireWaypoint> to_wire(const Pose& pose) { return to_wire(pose.t, Quat(pose.R)); }
 // The quaternion is renormalised (rounding); a zero one yields identity.
 [[nodiscard]] Pose from_wire(const WireWaypoint& w);
 

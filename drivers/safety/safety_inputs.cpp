@@ -4,9 +4,12 @@ namespace ovicut::drivers {
 
 const char* to_string(SignalState s) {
   switch (s) {
-    case SignalState::Unknown: return "unknown";
-    case SignalState::Healthy: return "healthy";
-    case SignalState::Tripped: return "tripped";
+    case SignalState::Unknown:
+      return "unknown";
+    case SignalState::Healthy:
+      return "healthy";
+    case SignalState::Tripped:
+      return "tripped";
   }
   return "?";
 }
@@ -33,7 +36,9 @@ void Debouncer::step(hal::Nanos now, bool valid, bool raw) {
 }
 
 SafetyInputs::SafetyInputs(const config::SafetyConfig& cfg)
-    : estop_(hal::ms_to_ns(cfg.debounce_ms)), guard_(hal::ms_to_ns(cfg.debounce_ms)), cutter_(hal::ms_to_ns(cfg.debounce_ms)) {}
+    : estop_(hal::ms_to_ns(cfg.debounce_ms)),
+      guard_(hal::ms_to_ns(cfg.debounce_ms)),
+      cutter_(hal::ms_to_ns(cfg.debounce_ms)) {}
 
 void SafetyInputs::step(hal::Nanos now, const VtInputs& in) {
   valid_ = in.valid;

@@ -15,12 +15,12 @@ struct VtInputs {
   // and when the latest read is older than the stale limit: every other field
   // is then the last value read (or zero) and must not be trusted.
   bool valid = false;
-  hal::Nanos stamp = 0;  // monotonic time of the read these values came from
+  hal::Nanos stamp = 0;                   // monotonic time of the read these values came from
   bool clamp_closed[2] = {false, false};  // limit switches, clamp 1 and 2
   bool clamp_open[2] = {false, false};
   bool carcass_present = false;
-  bool estop_ok = false;   // E-stop chain healthy
-  bool guard_ok = false;   // guard closed and light curtain clear
+  bool estop_ok = false;  // E-stop chain healthy
+  bool guard_ok = false;  // guard closed and light curtain clear
   bool cutter_running = false;
   std::uint16_t supply_kpa = 0;
   std::uint16_t clamp_kpa[2] = {0, 0};

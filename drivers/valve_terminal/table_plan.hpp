@@ -31,7 +31,10 @@ class TablePlan {
       const std::uint16_t a = addr_[k];
       std::size_t j = 0;
       while (j < m && s[j] < a) ++j;
-      if (j < m && s[j] == a) { dup = true; continue; }
+      if (j < m && s[j] == a) {
+        dup = true;
+        continue;
+      }
       for (std::size_t q = m; q > j; --q) s[q] = s[q - 1];
       s[j] = a;
       ++m;

@@ -147,7 +147,8 @@ hal::ModbusStatus ValveTerminal::exchange(hal::Nanos now, bool check_output_age)
   coil_buf_[coil_plan_.index_of(m.cutter_on)] = o.cutter_on ? 1 : 0;
   for (std::size_t r = 0; r < coil_plan_.run_count(); ++r) {
     const auto& run = coil_plan_.run(r);
-    if (auto s = master_.write_coils(run.start, std::span<const std::uint8_t>(coil_buf_.data() + run.offset, run.count));
+    if (auto s =
+            master_.write_coils(run.start, std::span<const std::uint8_t>(coil_buf_.data() + run.offset, run.count));
         !s)
       return failed(s);
   }

@@ -51,7 +51,7 @@ namespace ovicut::drivers {
 struct ValveTerminalStats {
   std::uint64_t exchanges = 0;
   std::uint64_t failures = 0;
-  std::uint16_t heartbeat = 0;  // last heartbeat value written
+  std::uint16_t heartbeat = 0;                                 // last heartbeat value written
   hal::ModbusErrorKind last_error = hal::ModbusErrorKind::Io;  // meaningful when failures > 0
 };
 

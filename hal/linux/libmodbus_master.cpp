@@ -39,7 +39,8 @@ LibmodbusMaster::LibmodbusMaster(const LibmodbusOptions& options, const Clock& c
     stream_ = false;
     ctx_ = modbus_new_rtu(opt_.serial_device.c_str(), opt_.baud, opt_.parity, opt_.data_bits, opt_.stop_bits);
   }
-  if (ctx_ == nullptr) throw std::runtime_error(std::string("modbus: cannot create context: ") + modbus_strerror(errno));
+  if (ctx_ == nullptr)
+    throw std::runtime_error(std::string("modbus: cannot create context: ") + modbus_strerror(errno));
   modbus_set_error_recovery(ctx_, MODBUS_ERROR_RECOVERY_NONE);
   modbus_set_slave(ctx_, opt_.unit_id);
   set_timeout(ctx_, opt_.response_timeout);
@@ -70,7 +71,8 @@ void LibmodbusMaster::enter_backoff() {
 ModbusStatus LibmodbusMaster::ensure_link() {
   const auto s = state_.load(std::memory_order_relaxed);
   if (s == ModbusConnectionState::Connected) return {};
-  if (s == ModbusConnectionState::Backoff && clock_.now() < next_attempt_) return unexpected(ModbusError::disconnected());
+  if (s == ModbusConnectionState::Backoff && clock_.now() < next_attempt_)
+    return unexpected(ModbusError::disconnected());
   state_.store(ModbusConnectionState::Connecting, std::memory_order_release);
   ++attempts_;
   if (modbus_connect(ctx_) == -1) {
@@ -116,7 +118,8 @@ ModbusStatus LibmodbusMaster::read_discrete_inputs(std::uint16_t address, std::s
 }
 ModbusStatus LibmodbusMaster::read_input_registers(std::uint16_t address, std::span<std::uint16_t> dest) {
   if (bad_size(dest.size(), kModbusMaxReadRegisters)) return unexpected(ModbusError::invalid_argument());
-  return request([&] { return modbus_read_input_registers(ctx_, address, static_cast<int>(dest.size()), dest.data()); });
+  return request(
+      [&] { return modbus_read_input_registers(ctx_, address, static_cast<int>(dest.size()), dest.data()); });
 }
 ModbusStatus LibmodbusMaster::read_holding_registers(std::uint16_t address, std::span<std::uint16_t> dest) {
   if (bad_size(dest.size(), kModbusMaxReadRegisters)) return unexpected(ModbusError::invalid_argument());

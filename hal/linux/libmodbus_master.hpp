@@ -32,8 +32,8 @@ namespace ovicut::hal {
 
 struct LibmodbusOptions {
   enum class Transport { Tcp, Rtu } transport = Transport::Tcp;
-  std::string host = "127.0.0.1";  // TCP: IPv4/IPv6 address or host name
-  int port = 502;                  // TCP
+  std::string host = "127.0.0.1";            // TCP: IPv4/IPv6 address or host name
+  int port = 502;                            // TCP
   std::string serial_device = "/dev/ttyS0";  // RTU
   int baud = 115200;
   char parity = 'N';  // N, E, O
@@ -65,7 +65,7 @@ class LibmodbusMaster final : public ModbusMaster {
   void close() override;
 
   // Diagnostics (owner thread).
-  [[nodiscard]] Nanos backoff_delay() const { return delay_; }      // the delay the next failure will use
+  [[nodiscard]] Nanos backoff_delay() const { return delay_; }        // the delay the next failure will use
   [[nodiscard]] Nanos next_attempt() const { return next_attempt_; }  // valid in Backoff
   [[nodiscard]] std::uint32_t connect_attempts() const { return attempts_; }
   [[nodiscard]] std::uint32_t connects() const { return connects_; }

@@ -30,8 +30,7 @@ bool is_link_error(int e) { return e == ENETDOWN || e == ENODEV || e == ENXIO ||
 
 }  // namespace
 
-SocketCanBus::SocketCanBus(SocketCanOptions options, const Clock& clock)
-    : opt_(std::move(options)), clock_(clock) {
+SocketCanBus::SocketCanBus(SocketCanOptions options, const Clock& clock) : opt_(std::move(options)), clock_(clock) {
   if (opt_.tx_ring == 0) opt_.tx_ring = 1;
   ring_.resize(opt_.tx_ring);
 }
@@ -66,16 +65,15 @@ Expected<void, SocketCanError> SocketCanBus::open() {
     errno = ENETDOWN;
     return fail("interface down");
   }
-  can_err_mask_t err_mask = CAN_ERR_TX_TIMEOUT | CAN_ERR_LOSTARB | CAN_ERR_CRTL | CAN_ERR_PROT |
-                            CAN_ERR_TRX | CAN_ERR_ACK | CAN_ERR_BUSOFF | CAN_ERR_BUSERROR | CAN_ERR_RESTARTED;
+  can_err_mask_t err_mask = CAN_ERR_TX_TIMEOUT | CAN_ERR_LOSTARB | CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_TRX |
+                            CAN_ERR_ACK | CAN_ERR_BUSOFF | CAN_ERR_BUSERROR | CAN_ERR_RESTARTED;
 #ifdef CAN_ERR_CNT
   err_mask |= CAN_ERR_CNT;
 #endif
   if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) < 0)
     return fail("CAN_RAW_ERR_FILTER");
   const int own = opt_.receive_own ? 1 : 0;
-  if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &own, sizeof own) < 0)
-    return fail("CAN_RAW_RECV_OWN_MSGS");
+  if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &own, sizeof own) < 0) return fail("CAN_RAW_RECV_OWN_MSGS");
   if (auto r = apply_filters(); !r) return fail("CAN_RAW_FILTER");
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
@@ -137,7 +135,10 @@ void SocketCanBus::flush_ring() {
     const WriteResult r = write_frame(ring_[ring_head_]);
     if (r == WriteResult::Full || r == WriteResult::Down) return;
     // Ok, or a frame the kernel refuses for good: either way it leaves the ring.
-    if (r == WriteResult::Ok) ++counters_.tx_frames; else ++counters_.tx_errors;
+    if (r == WriteResult::Ok)
+      ++counters_.tx_frames;
+    else
+      ++counters_.tx_errors;
     ring_head_ = (ring_head_ + 1) % ring_.size();
     --ring_count_;
   }
@@ -151,10 +152,15 @@ SendResult SocketCanBus::send(const CanFrame& f) {
   flush_ring();
   if (ring_count_ == 0) {
     switch (write_frame(f)) {
-      case WriteResult::Ok: ++counters_.tx_frames; return SendResult::Sent;
-      case WriteResult::Full: break;
+      case WriteResult::Ok:
+        ++counters_.tx_frames;
+        return SendResult::Sent;
+      case WriteResult::Full:
+        break;
       case WriteResult::Down:
-      case WriteResult::Failed: ++counters_.tx_errors; return SendResult::Error;
+      case WriteResult::Failed:
+        ++counters_.tx_errors;
+        return SendResult::Error;
     }
   }
   if (ring_count_ == ring_.size()) {

@@ -36,12 +36,12 @@ struct SocketCanOptions {
   std::size_t tx_ring = 64;          // frames buffered on ENOBUFS/EAGAIN
   Nanos reopen_min = ms_to_ns(100);  // back-off after a link loss
   Nanos reopen_max = ms_to_ns(2000);
-  bool receive_own = false;          // CAN_RAW_RECV_OWN_MSGS (tests)
+  bool receive_own = false;  // CAN_RAW_RECV_OWN_MSGS (tests)
 };
 
 struct SocketCanError {
-  int err = 0;             // errno
-  const char* what = "";   // the call that failed
+  int err = 0;            // errno
+  const char* what = "";  // the call that failed
 };
 
 class SocketCanBus final : public CanBus {

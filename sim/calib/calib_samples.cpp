@@ -105,8 +105,8 @@ bool generate_calib_samples(const calib::Estimate& truth, const CalibSimOptions&
   }
   const double sr = deg2rad(o.noise_rot_deg);
   for (const calib::Sample& s : out.exact)
-    out.measured.push_back(calib::Sample{noisy(s.A, sr, o.noise_mm, g), noisy(s.B, sr, o.noise_mm, g),
-                                         noisy(s.C, sr, o.noise_mm, g)});
+    out.measured.push_back(
+        calib::Sample{noisy(s.A, sr, o.noise_mm, g), noisy(s.B, sr, o.noise_mm, g), noisy(s.C, sr, o.noise_mm, g)});
   // Gross outliers: the target misread.
   const auto k = static_cast<std::size_t>(std::lround(o.outlier_fraction * static_cast<double>(o.samples)));
   std::array<std::uint16_t, calib::kMaxSamples> idx{};

@@ -17,14 +17,14 @@ namespace ovicut::sim {
 
 struct CalibSimOptions {
   std::size_t samples = 30;
-  double noise_rot_deg = 0.0;    // per axis, every measured pose
-  double noise_mm = 0.0;         // per axis
+  double noise_rot_deg = 0.0;     // per axis, every measured pose
+  double noise_mm = 0.0;          // per axis
   double outlier_fraction = 0.0;  // of the samples, rounded
   double outlier_rot_min_deg = 5, outlier_rot_max_deg = 15;
   double outlier_mm_min = 30, outlier_mm_max = 80;
   double range_min_mm = 450, range_max_mm = 850;  // inside the scanner's 400..900
-  double view_cone_deg = 30;     // scanner direction around the target normal
-  double target_tilt_deg = 30;   // target normal around +x of {O2}
+  double view_cone_deg = 30;                      // scanner direction around the target normal
+  double target_tilt_deg = 30;                    // target normal around +x of {O2}
   std::uint64_t seed = 1;
   // The arms (defaults: spec robots.md).
   OpwParameters scan_robot, cut_robot;

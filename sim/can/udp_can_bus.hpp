@@ -38,8 +38,7 @@ struct UdpCanError {
 // Datagram codec (pure; used by the bus and the fuzz tests).
 void encode_udp_can(const hal::CanFrame& f, std::uint32_t counter, std::uint8_t* out24);
 // False (out untouched) unless the datagram is exactly valid.
-[[nodiscard]] bool decode_udp_can(const std::uint8_t* data, std::size_t n, hal::CanFrame& out,
-                                  std::uint32_t& counter);
+[[nodiscard]] bool decode_udp_can(const std::uint8_t* data, std::size_t n, hal::CanFrame& out, std::uint32_t& counter);
 
 class UdpCanBus final : public hal::CanBus {
  public:

@@ -63,7 +63,9 @@ hal::SendResult VirtualCanBus::transmit(std::size_t from, const hal::CanFrame& i
       return hal::SendResult::Sent;  // lost on the wire: the sender cannot know
     }
     if (take(fl.corrupt_next) || chance(fl.corrupt_p)) {
-      rng_ ^= rng_ << 13; rng_ ^= rng_ >> 7; rng_ ^= rng_ << 17;
+      rng_ ^= rng_ << 13;
+      rng_ ^= rng_ >> 7;
+      rng_ ^= rng_ << 17;
       if (f.dlc > 0) {
         const auto bit = static_cast<unsigned>(rng_ % (8u * f.dlc));
         f.data[bit / 8] = static_cast<std::uint8_t>(f.data[bit / 8] ^ (1u << (bit % 8)));

@@ -43,7 +43,7 @@ struct CanFaults {
   std::uint32_t match_id = 0, match_mask = 0;  // mask 0 = every frame
   double drop_p = 0, corrupt_p = 0, duplicate_p = 0, reorder_p = 0;
   int drop_next = 0, corrupt_next = 0, duplicate_next = 0, reorder_next = 0;
-  hal::Nanos delay = 0;          // extra latency for matching frames
+  hal::Nanos delay = 0;                        // extra latency for matching frames
   hal::Nanos reorder_hold = hal::ms_to_ns(5);  // how long a reordered frame is held
 };
 
@@ -113,7 +113,13 @@ class VirtualCanBus {
   bool enqueue(std::size_t from, const hal::CanFrame& f, hal::Nanos due);
   void deliver(std::size_t from, const hal::CanFrame& f);
   bool chance(double p);
-  static bool take(int& n) { if (n > 0) { --n; return true; } return false; }
+  static bool take(int& n) {
+    if (n > 0) {
+      --n;
+      return true;
+    }
+    return false;
+  }
 
   VirtualCanOptions opt_;
   std::vector<VirtualCanEndpoint> endpoints_;

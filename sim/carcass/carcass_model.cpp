@@ -25,14 +25,10 @@ CarcassParams make_params(Rng& rng, bool mid) {
   const double wn = u(45, 65), bn = wn * u(0.9, 1.1), fn = wn * u(0.75, 0.95);
   const double kd = u(0.85, 1.1);
   auto body = [&](double f, double w) { return BodyKnot{f, w, 0.52 * w * kd, 0.36 * w * kd}; };
-  p.body = {BodyKnot{0.0, wn, bn, fn},
-            BodyKnot{0.11, 1.08 * wn, 1.08 * bn, 1.08 * fn},
-            body(0.21, 0.75 * W),
-            body(0.31, 0.93 * W),
-            body(0.45, W * u(1.0, 1.06)),
-            body(0.60, W),
-            body(0.69, W * u(0.95, 1.0)),
-            body(0.765, 0.90 * W)};
+  p.body = {BodyKnot{0.0, wn, bn, fn},    BodyKnot{0.11, 1.08 * wn, 1.08 * bn, 1.08 * fn},
+            body(0.21, 0.75 * W),         body(0.31, 0.93 * W),
+            body(0.45, W * u(1.0, 1.06)), body(0.60, W),
+            body(0.69, W * u(0.95, 1.0)), body(0.765, 0.90 * W)};
   double max_half_width = 0;
   for (const auto& k : p.body) max_half_width = std::max(max_half_width, k.half_width_mm);
 
@@ -66,7 +62,7 @@ CarcassParams make_params(Rng& rng, bool mid) {
     const Vec3 r(L.root.x(), L.root.y(), 0.0);
     const double ru = r.dot(dir_h);
     const double lam = -ru + std::sqrt(ru * ru - r.squaredNorm() + reach * reach);  // horizontal run
-    const double z_min = L.end_radius_mm + 40;  // tip above the neck end
+    const double z_min = L.end_radius_mm + 40;                                      // tip above the neck end
     if (z_sh - lam * std::tan(alpha) < z_min) alpha = std::atan((z_sh - z_min) / lam);
     L.end = L.root + lam * dir_h + Vec3(0, 0, -lam * std::tan(alpha));
     p.foreleg_below_horizontal_deg[static_cast<std::size_t>(i)] = rad2deg(alpha);
@@ -175,8 +171,10 @@ double CarcassModel::signed_distance(const Vec3& p_O2) const {
   for (std::size_t i = 0; i < 4; ++i) s[i + 1] = limbs_[i].signed_distance(p);
   double out = std::numeric_limits<double>::infinity(), in = 0;
   for (double v : s) {
-    if (v >= 0) out = std::min(out, v);
-    else in = std::max(in, -v);
+    if (v >= 0)
+      out = std::min(out, v);
+    else
+      in = std::max(in, -v);
   }
   return in > 0 ? -in : out;
 }
@@ -198,9 +196,15 @@ bool CarcassModel::intersect(const Vec3& origin, const Vec3& dir, double& t, Vec
   Vec3 n_best = Vec3::Zero();
   double th = 0;
   Vec3 nh;
-  if (body_.intersect(o, d, 1e-6, 1e9, th, nh)) { best = th; n_best = nh; }
+  if (body_.intersect(o, d, 1e-6, 1e9, th, nh)) {
+    best = th;
+    n_best = nh;
+  }
   for (const auto& l : limbs_) {
-    if (l.intersect(o, d, 1e-6, std::min(best, 1e9), th, nh) && th < best) { best = th; n_best = nh; }
+    if (l.intersect(o, d, 1e-6, std::min(best, 1e9), th, nh) && th < best) {
+      best = th;
+      n_best = nh;
+    }
   }
   if (!std::isfinite(best)) return false;
   t = best;

@@ -56,10 +56,10 @@ struct CarcassParams {
 };
 
 struct CarcassTruth {
-  double z_neck = 0, z_foreleg = 0, z_hindleg = 0;  // landmarks (cutting-scheme.md), {O2} z
-  Vec3 centre = Vec3::Zero();                        // on the centre line; z at mid height
+  double z_neck = 0, z_foreleg = 0, z_hindleg = 0;              // landmarks (cutting-scheme.md), {O2} z
+  Vec3 centre = Vec3::Zero();                                   // on the centre line; z at mid height
   std::array<Vec3, 2> foreleg_tip{Vec3::Zero(), Vec3::Zero()};  // [0] low-y, [1] high-y
-  double body_width_cut4 = 0;                        // y-extent of the surface at cut 4 (ratio 0.5)
+  double body_width_cut4 = 0;                                   // y-extent of the surface at cut 4 (ratio 0.5)
 };
 
 class CarcassModel {

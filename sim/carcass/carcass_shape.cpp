@@ -16,9 +16,16 @@ std::vector<double> monotone_slopes(const std::vector<double>& x, const std::vec
   m[n - 1] = d[n - 2];
   for (std::size_t i = 1; i + 1 < n; ++i) m[i] = (d[i - 1] * d[i] <= 0) ? 0.0 : 0.5 * (d[i - 1] + d[i]);
   for (std::size_t i = 0; i + 1 < n; ++i) {
-    if (d[i] == 0) { m[i] = m[i + 1] = 0; continue; }
+    if (d[i] == 0) {
+      m[i] = m[i + 1] = 0;
+      continue;
+    }
     const double a = m[i] / d[i], b = m[i + 1] / d[i], s = a * a + b * b;
-    if (s > 9) { const double k = 3 / std::sqrt(s); m[i] = k * a * d[i]; m[i + 1] = k * b * d[i]; }
+    if (s > 9) {
+      const double k = 3 / std::sqrt(s);
+      m[i] = k * a * d[i];
+      m[i + 1] = k * b * d[i];
+    }
   }
   return m;
 }
@@ -206,16 +213,29 @@ double Loft::signed_distance(const Vec3& p) const {
   // Lateral surface: min over heights z' of the distance to the section's
   // curve there; the minimum lies within the distance found at z' = z.
   const double reach = std::abs(s_here) + std::abs(p.z() - zc) + 1.0;
-  auto f = [&](double zz) { const double s = section_distance(p.x(), p.y(), zz);
-                            return std::hypot(p.z() - zz, s); };
+  auto f = [&](double zz) {
+    const double s = section_distance(p.x(), p.y(), zz);
+    return std::hypot(p.z() - zz, s);
+  };
   double lo = std::max(0.0, p.z() - reach), hi = std::min(top_, p.z() + reach);
   double best = std::min(f(lo), f(hi));
   if (hi > lo) {
     const double gr = 0.6180339887498949;
     double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo), f1 = f(x1), f2 = f(x2);
     for (int k = 0; k < 36 && hi - lo > 1e-3; ++k) {
-      if (f1 < f2) { hi = x2; x2 = x1; f2 = f1; x1 = hi - gr * (hi - lo); f1 = f(x1); }
-      else { lo = x1; x1 = x2; f1 = f2; x2 = lo + gr * (hi - lo); f2 = f(x2); }
+      if (f1 < f2) {
+        hi = x2;
+        x2 = x1;
+        f2 = f1;
+        x1 = hi - gr * (hi - lo);
+        f1 = f(x1);
+      } else {
+        lo = x1;
+        x1 = x2;
+        f1 = f2;
+        x2 = lo + gr * (hi - lo);
+        f2 = f(x2);
+      }
     }
     best = std::min({best, f1, f2});
   }
@@ -250,9 +270,7 @@ double RoundCone::cone_distance(const Vec3& p) const {
   return (std::sqrt(x2 * a2 * il2) + y * rr) * il2 - ra_;
 }
 
-double RoundCone::signed_distance(const Vec3& p) const {
-  return std::max(cone_distance(p), p.z() - z_cut_);
-}
+double RoundCone::signed_distance(const Vec3& p) const { return std::max(cone_distance(p), p.z() - z_cut_); }
 
 Vec3 RoundCone::normal(const Vec3& p) const {
   const double e = 1e-4;

@@ -43,12 +43,14 @@ class Loft {
   [[nodiscard]] const Vec3& box_max() const { return box_max_; }
 
  private:
-  struct Row { double w, b, f, dw, db, df; };
+  struct Row {
+    double w, b, f, dw, db, df;
+  };
   [[nodiscard]] Row row(double z) const;
   [[nodiscard]] double section_distance(double x, double y, double z) const;  // signed, in-plane
-  std::vector<Row> table_;  // every 1 mm from 0 to top
+  std::vector<Row> table_;                                                    // every 1 mm from 0 to top
   double top_ = 0;
-  double slope_ = 0;        // largest |d(semi-axis)/dz|
+  double slope_ = 0;  // largest |d(semi-axis)/dz|
   Vec3 box_min_ = Vec3::Zero(), box_max_ = Vec3::Zero();
 };
 

@@ -19,7 +19,10 @@ constexpr std::uint64_t splitmix64(std::uint64_t x) {
 class Rng {
  public:
   explicit Rng(std::uint64_t seed) : s_(splitmix64(seed ^ 0x6F766963757431ull)) {}
-  std::uint64_t next() { s_ += 0x9E3779B97F4A7C15ull; return splitmix64(s_); }
+  std::uint64_t next() {
+    s_ += 0x9E3779B97F4A7C15ull;
+    return splitmix64(s_);
+  }
   // Uniform in [0, 1): the top 53 bits.
   double uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }

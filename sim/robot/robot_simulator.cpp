@@ -13,7 +13,7 @@ using namespace drivers::link;
 
 namespace {
 constexpr std::array<std::string_view, 4> kFaultNames{"heartbeat_stops", "command_refused", "stop_mid_path",
-                                                       "fault_reported"};
+                                                      "fault_reported"};
 }
 
 RobotSimConfig RobotSimConfig::scanning(const config::CellConfig& c) {
@@ -40,8 +40,7 @@ RobotSimConfig RobotSimConfig::cutting(const config::CellConfig& c) {
   return s;
 }
 
-RobotSimulator::RobotSimulator(const RobotSimConfig& cfg, hal::CanBus& bus)
-    : cfg_(cfg), bus_(bus), rng_(cfg.seed) {
+RobotSimulator::RobotSimulator(const RobotSimConfig& cfg, hal::CanBus& bus) : cfg_(cfg), bus_(bus), rng_(cfg.seed) {
   ids_.base = static_cast<std::uint32_t>(cfg.link.frame_base_id);
   ids_.node = static_cast<std::uint8_t>(cfg.link.node_id);
   for (double& v : cfg_.model.joint_speed)
@@ -59,17 +58,20 @@ RobotSimulator::RobotSimulator(const RobotSimConfig& cfg, hal::CanBus& bus)
 std::span<const std::string_view> RobotSimulator::fault_names() { return kFaultNames; }
 
 bool RobotSimulator::inject_fault(std::string_view name) {
-  if (name == "heartbeat_stops") fault_heartbeat_stops_ = true;
-  else if (name == "command_refused") fault_command_refused_ = true;
-  else if (name == "stop_mid_path") fault_stop_mid_path_ = true;
-  else if (name == "fault_reported") halt(static_cast<std::uint8_t>(FaultCode::Reported));
-  else return false;
+  if (name == "heartbeat_stops")
+    fault_heartbeat_stops_ = true;
+  else if (name == "command_refused")
+    fault_command_refused_ = true;
+  else if (name == "stop_mid_path")
+    fault_stop_mid_path_ = true;
+  else if (name == "fault_reported")
+    halt(static_cast<std::uint8_t>(FaultCode::Reported));
+  else
+    return false;
   return true;
 }
 
-void RobotSimulator::clear_faults() {
-  fault_heartbeat_stops_ = fault_command_refused_ = fault_stop_mid_path_ = false;
-}
+void RobotSimulator::clear_faults() { fault_heartbeat_stops_ = fault_command_refused_ = fault_stop_mid_path_ = false; }
 
 bool RobotSimulator::in_safe_zone() const {
   if (moving()) return false;
@@ -129,15 +131,29 @@ void RobotSimulator::handle(const hal::CanFrame& f) {
   if (!fn) return;
   bool ok = false;
   switch (*fn) {
-    case Function::Command: { CommandFrame m; if ((ok = decode(f, ids_, m) == DecodeResult::Ok)) on_command(m); break; }
+    case Function::Command: {
+      CommandFrame m;
+      if ((ok = decode(f, ids_, m) == DecodeResult::Ok)) on_command(m);
+      break;
+    }
     case Function::ControllerHeartbeat: {
       ControllerHeartbeatFrame m;
       if ((ok = decode(f, ids_, m) == DecodeResult::Ok)) on_heartbeat(m);
       break;
     }
-    case Function::PathControl: { PathControlFrame m; if ((ok = decode(f, ids_, m) == DecodeResult::Ok)) on_path_control(m); break; }
-    case Function::PathData: { PathDataFrame m; if ((ok = decode(f, ids_, m) == DecodeResult::Ok)) on_path_data(m); break; }
-    default: ok = true; break;  // our own kind of frames from another robot: not for us
+    case Function::PathControl: {
+      PathControlFrame m;
+      if ((ok = decode(f, ids_, m) == DecodeResult::Ok)) on_path_control(m);
+      break;
+    }
+    case Function::PathData: {
+      PathDataFrame m;
+      if ((ok = decode(f, ids_, m) == DecodeResult::Ok)) on_path_data(m);
+      break;
+    }
+    default:
+      ok = true;
+      break;  // our own kind of frames from another robot: not for us
   }
   if (!ok) ++rejected_;
 }
@@ -199,7 +215,8 @@ AckResult RobotSimulator::execute(RobotCommand cmd, std::int32_t arg) {
       if (moving()) return AckResult::Busy;
       send_pose();
       return AckResult::Accepted;
-    default: break;
+    default:
+      break;
   }
   if (fault_ != 0) return AckResult::Faulted;
   if (!ctrl_alive_) return AckResult::NotReady;
@@ -208,7 +225,8 @@ AckResult RobotSimulator::execute(RobotCommand cmd, std::int32_t arg) {
   switch (cmd) {
     case RobotCommand::GoScanPose: {
       if (arg < 0 || static_cast<std::size_t>(arg) >= cfg_.scan_poses.size()) return AckResult::BadArgument;
-      const auto ik = kin::inverse_nearest(cfg_.model.opw, cfg_.model.limits, cfg_.scan_poses[static_cast<std::size_t>(arg)], q_);
+      const auto ik =
+          kin::inverse_nearest(cfg_.model.opw, cfg_.model.limits, cfg_.scan_poses[static_cast<std::size_t>(arg)], q_);
       if (!ik) return AckResult::BadArgument;
       target_ = static_cast<std::uint8_t>(arg);
       path_done_ = false;
@@ -246,7 +264,8 @@ AckResult RobotSimulator::execute(RobotCommand cmd, std::int32_t arg) {
       path_done_ = false;
       start_joint_move(cfg_.model.park, Phase::JointMove);
       return AckResult::Accepted;
-    default: return AckResult::Unknown;
+    default:
+      return AckResult::Unknown;
   }
 }
 
@@ -257,8 +276,10 @@ void RobotSimulator::on_path_control(const PathControlFrame& m) {
     case PathOp::Begin: {
       PathAckFrame a{m.transfer, m.path, PathResult::Accepted, 0};
       if (rx_active_ && m.transfer == rx_transfer_) return;  // a duplicate Begin
-      if (phase_ == Phase::PathRun || phase_ == Phase::PathApproach) a.result = PathResult::Busy;
-      else if (m.count > path_.size()) a.result = PathResult::Capacity;
+      if (phase_ == Phase::PathRun || phase_ == Phase::PathApproach)
+        a.result = PathResult::Busy;
+      else if (m.count > path_.size())
+        a.result = PathResult::Capacity;
       if (a.result != PathResult::Accepted) {
         send(encode(ids_, a));
         return;
@@ -285,9 +306,12 @@ void RobotSimulator::on_path_control(const PathControlFrame& m) {
       const std::size_t want = static_cast<std::size_t>(rx_count_) * kElements;
       const std::uint32_t crc = crc32_waypoints(path_.data(), std::min<std::size_t>(rx_next_ / kElements, rx_count_));
       PathAckFrame a{m.transfer, m.path, PathResult::Accepted, crc};
-      if (rx_broken_) a.result = PathResult::Sequence;
-      else if (rx_next_ != want) a.result = PathResult::CountMismatch;
-      else if (crc != m.crc) a.result = PathResult::CrcMismatch;
+      if (rx_broken_)
+        a.result = PathResult::Sequence;
+      else if (rx_next_ != want)
+        a.result = PathResult::CountMismatch;
+      else if (crc != m.crc)
+        a.result = PathResult::CrcMismatch;
       if (a.result == PathResult::Accepted) {
         path_loaded_ = true;
         path_id_ = m.path;
@@ -359,7 +383,8 @@ void RobotSimulator::finish_motion() {
 
 void RobotSimulator::advance(hal::Nanos dt) {
   switch (phase_) {
-    case Phase::Idle: return;
+    case Phase::Idle:
+      return;
     case Phase::Dwell:
       dwell_left_ -= dt;
       dwell_total_ += dt;

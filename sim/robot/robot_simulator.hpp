@@ -43,8 +43,8 @@ struct RobotSimConfig {
   Pose tool;                        // {U} in {E}: paths are tool poses
   Pose path_frame;                  // the paths' frame in the robot base ({O2} = base for the cutting robot)
   double default_joint_speed_rad_s = deg2rad(90);  // where model.joint_speed is 0
-  double speed_scale = 1.0;         // > 1: faster than the model
-  double noise_mm = 0, noise_deg = 0;  // reported-pose noise (standard deviations)
+  double speed_scale = 1.0;                        // > 1: faster than the model
+  double noise_mm = 0, noise_deg = 0;              // reported-pose noise (standard deviations)
   std::uint64_t seed = 1;
   std::size_t max_waypoints = 400;
   double safe_zone_tol_rad = deg2rad(0.5);  // |q - park| per axis for "in safe zone"

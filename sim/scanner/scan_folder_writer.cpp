@@ -15,7 +15,11 @@ namespace ovicut::sim {
 namespace fs = std::filesystem;
 namespace {
 
-struct FileCloser { void operator()(std::FILE* f) const { if (f) std::fclose(f); } };
+struct FileCloser {
+  void operator()(std::FILE* f) const {
+    if (f) std::fclose(f);
+  }
+};
 using File = std::unique_ptr<std::FILE, FileCloser>;
 
 template <typename T>
@@ -74,8 +78,9 @@ Expected<void, std::string> write_cloud(const fs::path& path, const cloud::Point
 }
 
 Expected<void, std::string> write_all(const fs::path& tmp, const ScanSet& set, ScanFileFormat format) {
-  std::string csv = "# ovicut scan folder: file, then A_i = {O1}->{E1} (flange pose reported at the scan),\n"
-                    "# 16 numbers row-major, mm\n";
+  std::string csv =
+      "# ovicut scan folder: file, then A_i = {O1}->{E1} (flange pose reported at the scan),\n"
+      "# 16 numbers row-major, mm\n";
   for (std::size_t i = 0; i < set.clouds.size(); ++i) {
     const std::string file = scan_file_name(set.names[i], format);
     auto r = write_cloud(tmp / file, set.clouds[i], format);
@@ -121,7 +126,10 @@ Expected<void, std::string> write_scan_folder(const std::string& dir, const Scan
   const bool had = fs::exists(target, ec);
   if (had) {
     fs::rename(target, old, ec);
-    if (ec) { fs::remove_all(tmp, ec); return unexpected(target.string() + ": cannot move the old folder aside"); }
+    if (ec) {
+      fs::remove_all(tmp, ec);
+      return unexpected(target.string() + ": cannot move the old folder aside");
+    }
   }
   fs::rename(tmp, target, ec);
   if (ec) {

@@ -86,9 +86,10 @@ std::string scan_poses_toml(const std::vector<config::ScanPose>& poses) {
   for (const auto& p : poses) {
     const Vec3 r = rpy_deg_from_rotation(p.flange.R);
     char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "[[scan.poses]]\narea = %d\nindex = %d\nposition_mm = [%.3f, %.3f, %.3f]\nrpy_deg = [%.4f, %.4f, %.4f]\n\n",
-                  p.area, p.index, p.flange.t.x(), p.flange.t.y(), p.flange.t.z(), r.x(), r.y(), r.z());
+    std::snprintf(
+        buf, sizeof buf,
+        "[[scan.poses]]\narea = %d\nindex = %d\nposition_mm = [%.3f, %.3f, %.3f]\nrpy_deg = [%.4f, %.4f, %.4f]\n\n",
+        p.area, p.index, p.flange.t.x(), p.flange.t.y(), p.flange.t.z(), r.x(), r.y(), r.z());
     s += buf;
   }
   return s;

@@ -21,10 +21,10 @@
 namespace ovicut::sim {
 
 struct ScanDesign {
-  Vec3 centre_O2{1400, 0, 0};            // nominal centre line (x, y)
-  double back_mm = 100;                  // nominal back surface from the centre line
+  Vec3 centre_O2{1400, 0, 0};               // nominal centre line (x, y)
+  double back_mm = 100;                     // nominal back surface from the centre line
   double z_low_mm = 330, z_high_mm = 2070;  // band covered, {O2} z
-  double max_scanner_z_mm = 1550;        // highest scanner position
+  double max_scanner_z_mm = 1550;           // highest scanner position
   int areas = 5;
   std::vector<double> azimuth_deg{-40, -20, 0, 20, 40};  // index 1..5: low-y to high-y
 };

@@ -9,13 +9,13 @@ namespace ovicut::sim {
 
 Pose scanner_in_O2(const config::SimConfig& sim, const Pose& A) { return sim.true_Y.inverse() * A * sim.true_X; }
 
-Expected<void, std::string> simulate_scans(const config::CellConfig& cfg, const CarcassModel& carcass, std::uint64_t seed,
-                                           ScanSet& out, const StandError& stand) {
+Expected<void, std::string> simulate_scans(const config::CellConfig& cfg, const CarcassModel& carcass,
+                                           std::uint64_t seed, ScanSet& out, const StandError& stand) {
   const std::size_t n = cfg.scan.poses.size();
   if (n == 0) return unexpected(std::string("no scan poses configured (scan.poses)"));
   if (n > static_cast<std::size_t>(cfg.capacity.max_scans))
-    return unexpected("scan.poses has " + std::to_string(n) + " poses, more than capacity.max_scans = " +
-                      std::to_string(cfg.capacity.max_scans));
+    return unexpected("scan.poses has " + std::to_string(n) +
+                      " poses, more than capacity.max_scans = " + std::to_string(cfg.capacity.max_scans));
   const auto cap = static_cast<std::size_t>(cfg.capacity.max_points_per_scan);
   if (out.clouds.size() < n) out.clouds.resize(n);
   out.clouds.resize(n);

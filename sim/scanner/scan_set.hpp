@@ -33,8 +33,8 @@ struct StandError {
 // nothing new). Errors: more poses than capacity.max_scans, no poses, or a
 // scan over capacity.max_points_per_scan ("scan area2_scan3: ...").
 // Renders the scans on two threads; the result does not depend on it.
-Expected<void, std::string> simulate_scans(const config::CellConfig& cfg, const CarcassModel& carcass, std::uint64_t seed,
-                                           ScanSet& out, const StandError& stand = {});
+Expected<void, std::string> simulate_scans(const config::CellConfig& cfg, const CarcassModel& carcass,
+                                           std::uint64_t seed, ScanSet& out, const StandError& stand = {});
 
 // The scanner pose in {O2} for a flange pose A: inverse(Y) * A * X.
 Pose scanner_in_O2(const config::SimConfig& sim, const Pose& A);

@@ -28,11 +28,13 @@ Expected<std::size_t, std::string> ScannerModel::render(const CarcassModel& carc
   out.clear();
   const std::uint64_t key = splitmix64(seed ^ 0x5CA77E5ull);
   // Patch grid offset per seed so holes do not line up between scans.
-  const auto off_c = static_cast<int>(splitmix64(key + 1) % kPatch), off_r = static_cast<int>(splitmix64(key + 2) % kPatch);
+  const auto off_c = static_cast<int>(splitmix64(key + 1) % kPatch),
+             off_r = static_cast<int>(splitmix64(key + 2) % kPatch);
   for (int r = 0; r < rows_; ++r) {
     for (int c = 0; c < cols_; ++c) {
       if (sim_.hole_fraction > 0) {
-        const auto pc = static_cast<std::uint64_t>((c + off_c) / kPatch), pr = static_cast<std::uint64_t>((r + off_r) / kPatch);
+        const auto pc = static_cast<std::uint64_t>((c + off_c) / kPatch),
+                   pr = static_cast<std::uint64_t>((r + off_r) / kPatch);
         Rng patch(key ^ (pr * 0x10001ull + pc * 0x9E37ull + 77));
         if (patch.uniform() < sim_.hole_fraction) continue;
       }

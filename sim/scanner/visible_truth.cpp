@@ -30,22 +30,37 @@ Expected<VisibleTruth, std::string> visible_truth(const config::CellConfig& cfg,
   out.points = pts.size();
   CarcassTruth& t = out.truth;
   double zlo = 1e30, zhi = -1e30;
-  for (const auto& p : pts) { zlo = std::min(zlo, p.z()); zhi = std::max(zhi, p.z()); }
+  for (const auto& p : pts) {
+    zlo = std::min(zlo, p.z());
+    zhi = std::max(zhi, p.z());
+  }
   t.z_hindleg = zhi;
 
-  struct Acc { Vec3 s = Vec3::Zero(); int n = 0; };
+  struct Acc {
+    Vec3 s = Vec3::Zero();
+    int n = 0;
+  };
   std::unordered_map<std::uint64_t, Acc> vox;
   auto key = [](const Vec3& p) {
-    auto q = [](double v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / 2.0)) + (1 << 20)) & 0x1FFFFF; };
+    auto q = [](double v) {
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / 2.0)) + (1 << 20)) & 0x1FFFFF;
+    };
     return (q(p.x()) << 42) | (q(p.y()) << 21) | q(p.z());
   };
-  for (const auto& p : pts) { auto& a = vox[key(p)]; a.s += p; ++a.n; }
+  for (const auto& p : pts) {
+    auto& a = vox[key(p)];
+    a.s += p;
+    ++a.n;
+  }
   const double H = zhi - zlo;
   Vec3 sum = Vec3::Zero();
   int n = 0;
   for (const auto& [kk, a] : vox) {
     const Vec3 m = a.s / a.n;
-    if (m.z() >= zlo + H / 3 && m.z() <= zlo + 2 * H / 3) { sum += m; ++n; }
+    if (m.z() >= zlo + H / 3 && m.z() <= zlo + 2 * H / 3) {
+      sum += m;
+      ++n;
+    }
   }
   if (n == 0) return unexpected(std::string("no points in the middle third"));
   t.centre = sum / n;
@@ -61,7 +76,10 @@ Expected<VisibleTruth, std::string> visible_truth(const config::CellConfig& cfg,
     if (d2 <= r2) t.z_neck = std::min(t.z_neck, p.z());
     if (p.z() < zlo + H / 2) {
       const int side = (Rt * h).y() < 0 ? 0 : 1;
-      if (d2 > best[side]) { best[side] = d2; t.foreleg_tip[static_cast<std::size_t>(side)] = p; }
+      if (d2 > best[side]) {
+        best[side] = d2;
+        t.foreleg_tip[static_cast<std::size_t>(side)] = p;
+      }
     }
   }
   if (best[0] < 0 || best[1] < 0) return unexpected(std::string("a foreleg is not seen"));
@@ -69,7 +87,10 @@ Expected<VisibleTruth, std::string> visible_truth(const config::CellConfig& cfg,
   const double z4 = t.z_foreleg + 0.5 * (t.z_hindleg - t.z_foreleg);
   double ylo = 1e30, yhi = -1e30;
   for (const auto& p : pts)
-    if (std::abs(p.z() - z4) <= cfg.cutting.slab_mm) { ylo = std::min(ylo, p.y()); yhi = std::max(yhi, p.y()); }
+    if (std::abs(p.z() - z4) <= cfg.cutting.slab_mm) {
+      ylo = std::min(ylo, p.y());
+      yhi = std::max(yhi, p.y());
+    }
   t.body_width_cut4 = yhi - ylo;
   return out;
 }

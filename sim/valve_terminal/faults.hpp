@@ -43,8 +43,9 @@ enum class VtFault : std::uint8_t {
 inline constexpr std::size_t kVtFaultCount = 11;
 
 inline constexpr std::array<const char*, kVtFaultCount> kVtFaultNames = {
-    "clamp_stuck", "limit_switch_stuck", "both_switches_on", "pressure_loss", "supply_loss",  "connection_drop",
-    "slow_responses", "estop", "guard_open", "carcass_absent", "cutter_fault"};
+    "clamp_stuck", "limit_switch_stuck", "both_switches_on", "pressure_loss",
+    "supply_loss", "connection_drop",    "slow_responses",   "estop",
+    "guard_open",  "carcass_absent",     "cutter_fault"};
 
 inline std::span<const char* const> fault_names() { return kVtFaultNames; }
 inline const char* to_string(VtFault f) { return kVtFaultNames[static_cast<std::size_t>(f)]; }

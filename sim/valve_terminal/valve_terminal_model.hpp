@@ -31,7 +31,7 @@ struct VtModelParams {
   double clamp_pressure_kpa = 580;
   double supply_kpa = 600;
   double min_motion_supply_kpa = 200;
-  double leak_kpa_per_s = 2000;        // pressure_loss
+  double leak_kpa_per_s = 2000;                  // pressure_loss
   hal::Nanos supply_decay = hal::ms_to_ns(200);  // supply_loss: 600 -> 0
   hal::Nanos watchdog = hal::ms_to_ns(1000);
   hal::Nanos cutter_spin_up = hal::ms_to_ns(100);
@@ -56,11 +56,22 @@ class ValveTerminalModel {
   [[nodiscard]] bool active(VtFault f) const;  // at the last step's time
 
   // Test hooks (plant signals a test can set).
-  void set_carcass_present(bool v) { carcass_present_ = v; refresh_inputs(); }
-  void set_estop_ok(bool v) { estop_ok_ = v; refresh_inputs(); }
-  void set_guard_ok(bool v) { guard_ok_ = v; refresh_inputs(); }
+  void set_carcass_present(bool v) {
+    carcass_present_ = v;
+    refresh_inputs();
+  }
+  void set_estop_ok(bool v) {
+    estop_ok_ = v;
+    refresh_inputs();
+  }
+  void set_guard_ok(bool v) {
+    guard_ok_ = v;
+    refresh_inputs();
+  }
   void set_carcass_id(std::uint16_t v) { set_holding(p_.carcass_id_register, v); }
-  void set_holding(std::uint16_t address, std::uint16_t v) { if (address < kRegisters) holding_registers[address] = v; }
+  void set_holding(std::uint16_t address, std::uint16_t v) {
+    if (address < kRegisters) holding_registers[address] = v;
+  }
 
   // Observations.
   [[nodiscard]] double position(int clamp) const { return cl(clamp).pos; }  // 0 open .. 1 closed
@@ -81,7 +92,7 @@ class ValveTerminalModel {
 
  private:
   struct Clamp {
-    double pos = 0;          // 0 open, 1 closed
+    double pos = 0;  // 0 open, 1 closed
     bool spool_close = false;
     double pressure = 0;
   };

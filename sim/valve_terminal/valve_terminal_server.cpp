@@ -155,7 +155,10 @@ void ValveTerminalServer::run() {
         accepted_.fetch_add(1);
         Client* slot = nullptr;
         for (auto& c : clients_)
-          if (c.fd < 0) { slot = &c; break; }
+          if (c.fd < 0) {
+            slot = &c;
+            break;
+          }
         bool drop_now = false;
         {
           std::lock_guard<std::mutex> lock(mu_);
@@ -173,7 +176,10 @@ void ValveTerminalServer::run() {
       Client& c = *who[i];
       if (c.fd < 0) continue;
       if (fds[i].revents & (POLLERR | POLLHUP | POLLNVAL)) {
-        if (!(fds[i].revents & POLLIN)) { close_client(c); continue; }
+        if (!(fds[i].revents & POLLIN)) {
+          close_client(c);
+          continue;
+        }
       }
       if (fds[i].revents & POLLIN) serve(c);
     }

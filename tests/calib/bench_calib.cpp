@@ -37,8 +37,9 @@ Err mean_err(const Estimate& e, const Estimate& t) {
 
 void accuracy_table(int cells) {
   const double noise[3][2] = {{0.01, 0.02}, {0.05, 0.1}, {0.2, 0.5}};
-  std::printf("\n| n | noise deg / mm | outliers | paper deg | paper mm | robust deg | robust mm | ML deg | ML mm | "
-              "robust/ML deg | robust/ML mm | outliers listed | false rejections | robust beats paper |\n");
+  std::printf(
+      "\n| n | noise deg / mm | outliers | paper deg | paper mm | robust deg | robust mm | ML deg | ML mm | "
+      "robust/ML deg | robust/ML mm | outliers listed | false rejections | robust beats paper |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (std::size_t n : {10u, 25u, 50u, 100u})
     for (int k = 0; k < 3; ++k)
@@ -68,9 +69,12 @@ void accuracy_table(int cells) {
           const MlReport ml = ml_reference(inl.span(), set->truth, nm);
           const Err er = mean_err(r->est, set->truth), ep = mean_err(p->est, set->truth),
                     em = mean_err(ml.est, set->truth);
-          R.rot += er.rot; R.mm += er.mm;
-          P.rot += ep.rot; P.mm += ep.mm;
-          M.rot += em.rot; M.mm += em.mm;
+          R.rot += er.rot;
+          R.mm += er.mm;
+          P.rot += ep.rot;
+          P.mm += ep.mm;
+          M.rot += em.rot;
+          M.mm += em.mm;
           beats += (er.rot <= ep.rot && er.mm <= ep.mm) ? 1 : 0;
           planted += set->outlier_count;
           for (auto i : r->outliers) (set->outlier[i] ? found : falsep) += 1;
@@ -78,11 +82,15 @@ void accuracy_table(int cells) {
         }
         const double m = runs ? static_cast<double>(runs) : 1.0;
         char listed[32] = "-";
-        if (planted) std::snprintf(listed, sizeof listed, "%.0f %%", 100.0 * static_cast<double>(found) / static_cast<double>(planted));
-        std::printf("| %zu | %.2f / %.2f | %.0f %% | %.4f | %.3f | %.4f | %.3f | %.4f | %.3f | %.2f | %.2f | %s | %zu | %zu/%zu%s |\n",
-                    n, noise[k][0], noise[k][1], out * 100, P.rot / m, P.mm / m, R.rot / m, R.mm / m, M.rot / m,
-                    M.mm / m, R.rot / M.rot, R.mm / M.mm, listed, falsep, beats, runs,
-                    failures ? (" (" + std::to_string(failures) + " failed)").c_str() : "");
+        if (planted)
+          std::snprintf(listed, sizeof listed, "%.0f %%",
+                        100.0 * static_cast<double>(found) / static_cast<double>(planted));
+        std::printf(
+            "| %zu | %.2f / %.2f | %.0f %% | %.4f | %.3f | %.4f | %.3f | %.4f | %.3f | %.2f | %.2f | %s | %zu | "
+            "%zu/%zu%s |\n",
+            n, noise[k][0], noise[k][1], out * 100, P.rot / m, P.mm / m, R.rot / m, R.mm / m, M.rot / m, M.mm / m,
+            R.rot / M.rot, R.mm / M.mm, listed, falsep, beats, runs,
+            failures ? (" (" + std::to_string(failures) + " failed)").c_str() : "");
         std::fflush(stdout);
       }
   // The paper from identity (it gives no start): how often it converges.
@@ -161,9 +169,12 @@ int main(int argc, char** argv) {
   bool accuracy = true;
   int k = 1;
   for (int i = 1; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--cells=", 8) == 0) cells = std::atoi(argv[i] + 8);
-    else if (std::strcmp(argv[i], "--no-accuracy") == 0) accuracy = false;
-    else argv[k++] = argv[i];
+    if (std::strncmp(argv[i], "--cells=", 8) == 0)
+      cells = std::atoi(argv[i] + 8);
+    else if (std::strcmp(argv[i], "--no-accuracy") == 0)
+      accuracy = false;
+    else
+      argv[k++] = argv[i];
   }
   argc = k;
   if (accuracy) {

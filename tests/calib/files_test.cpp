@@ -17,7 +17,9 @@ namespace {
 
 const char* kIdent = "1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1";
 
-std::string line3(const std::string& a, const std::string& b, const std::string& c) { return a + "," + b + "," + c + "\n"; }
+std::string line3(const std::string& a, const std::string& b, const std::string& c) {
+  return a + "," + b + "," + c + "\n";
+}
 std::string ident_line() { return line3(kIdent, kIdent, kIdent); }
 
 // A file of `good` good lines with `bad` at (1-based data) position `at`
@@ -67,7 +69,7 @@ TEST(CalibFiles, EveryMalformedCaseIsRefusedWithItsLine) {
       {line3("1,0.01,0,0,0,1,0,0,0,0,1,0,0,0,0,1", I, I), "A: rotation is not orthonormal"},
       {line3(I, "1,0,0,0,0,1,0,0,0,0,-1,0,0,0,0,1", I), "B: rotation determinant"},
       {line3(I, I, "1,0,0,0,0,1,0,0,0,0,1,0,0,0,0"), "found 47"},
-      {line3(I, I, "1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,") , "field 48 is empty"},
+      {line3(I, I, "1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,"), "field 48 is empty"},
   };
   for (const Case& c : cases) {
     int line = 0;
@@ -154,10 +156,13 @@ TEST(CalibFiles, CalibJsonRefusals) {
   auto e1 = parse_calib_json("{\"Y\": []}", "c.json");
   ASSERT_FALSE(e1);
   EXPECT_EQ(e1.error(), "c.json: X: missing");
-  auto e2 = parse_calib_json(R"({"X": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], "Y": [[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]})", "c.json");
+  auto e2 = parse_calib_json(
+      R"({"X": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], "Y": [[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]})", "c.json");
   ASSERT_FALSE(e2);
   EXPECT_NE(e2.error().find("c.json: Y: rotation"), std::string::npos) << e2.error();
-  auto ok = parse_calib_json(R"({"X": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], "Y": [[1,0,0,5],[0,1,0,0],[0,0,1,0],[0,0,0,1]], "extra": 1})", "c.json");
+  auto ok = parse_calib_json(
+      R"({"X": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], "Y": [[1,0,0,5],[0,1,0,0],[0,0,1,0],[0,0,0,1]], "extra": 1})",
+      "c.json");
   ASSERT_TRUE(ok) << ok.error();
   EXPECT_EQ(ok->Y.t.x(), 5);
 }

@@ -109,8 +109,7 @@ TEST(CalibPaper, FromIdentityIsMeasuredAndReported) {
                 static_cast<unsigned long long>(seed), r->converged ? "converged" : "NOT converged", r->iterations,
                 r->gradient_norm, e.rot_deg, e.trans_mm);
   }
-  std::printf("paper from identity: %d of %d converged, %d of %d accurate to 1e-6\n", converged, runs, accurate,
-              runs);
+  std::printf("paper from identity: %d of %d converged, %d of %d accurate to 1e-6\n", converged, runs, accurate, runs);
   EXPECT_EQ(runs, 10);
 }
 

@@ -52,10 +52,11 @@ void run_set(const char* file, double noise_deg, double noise_mm, double max_med
   auto p = solve_paper(even->span(), po);
   ASSERT_TRUE(p) << p.error().message();
   const Held hr = held_out(*all, r->est), hp = held_out(*all, p->est);
-  std::printf("%s: fit on %zu, %zu outliers; held-out robust rms %.2f deg %.2f mm (median %.2f / %.2f); "
-              "paper rms %.2f deg %.2f mm (median %.2f / %.2f)\n",
-              file, even->size(), r->outliers.size(), hr.rms_deg, hr.rms_mm, hr.med_deg, hr.med_mm, hp.rms_deg,
-              hp.rms_mm, hp.med_deg, hp.med_mm);
+  std::printf(
+      "%s: fit on %zu, %zu outliers; held-out robust rms %.2f deg %.2f mm (median %.2f / %.2f); "
+      "paper rms %.2f deg %.2f mm (median %.2f / %.2f)\n",
+      file, even->size(), r->outliers.size(), hr.rms_deg, hr.rms_mm, hr.med_deg, hr.med_mm, hp.rms_deg, hp.rms_mm,
+      hp.med_deg, hp.med_mm);
   EXPECT_LT(hr.med_deg, max_med_deg);
   EXPECT_LT(hr.med_mm, max_med_mm);
   // On real data with an assumed noise model robust is on a par with paper

@@ -86,8 +86,10 @@ TEST(CalibRobust, OutliersAreFoundAndListed) {
     ASSERT_TRUE(r) << r.error().message();
     planted += set->outlier_count;
     for (std::uint16_t i : r->outliers) {
-      if (set->outlier[i]) ++found;
-      else ++false_pos;
+      if (set->outlier[i])
+        ++found;
+      else
+        ++false_pos;
       EXPECT_TRUE(r->residuals[i].outlier);
     }
     // The estimate is not spoilt: close to the clean data's.

@@ -12,7 +12,7 @@ inline double rot_err_deg(const Pose& a, const Pose& b) { return rad2deg(rotatio
 inline double trans_err_mm(const Pose& a, const Pose& b) { return (a.t - b.t).norm(); }
 
 struct Errors {
-  double rot_deg = 0;   // max over X, Y, Z
+  double rot_deg = 0;  // max over X, Y, Z
   double trans_mm = 0;
 };
 inline Errors errors(const Estimate& e, const Estimate& t) {

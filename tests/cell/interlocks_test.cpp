@@ -58,7 +58,7 @@ TEST(Interlocks, I1SafetyUnhealthyOrUnknown) {
   in.guard_ok = false;
   EXPECT_STREQ(rule_of(kScanMove, in), "I1");
   in = healthy_cutting();
-  in.terminal_ok = false;  // unknown
+  in.terminal_ok = false;                                                                     // unknown
   EXPECT_STREQ(rule_of(Request{RequestKind::RobotMotion, Robot::Scanning, true}, in), "I1");  // even a park
 }
 
@@ -154,8 +154,8 @@ TEST(Interlocks, C1Calibration) {
 TEST(Interlocks, CutterNeverAllowedOutsideItsConditions) {
   for (int bits = 0; bits < (1 << 10); ++bits) {
     InterlockInputs in = healthy_cutting();
-    bool* f[] = {&in.terminal_ok, &in.estop_ok, &in.guard_ok, &in.clamps_closed, &in.clamp_pressure_ok,
-                 &in.supply_ok, &in.scan_parked, &in.in_cut_window, &in.scan_link_ok, &in.cut_link_ok};
+    bool* f[] = {&in.terminal_ok, &in.estop_ok,    &in.guard_ok,      &in.clamps_closed, &in.clamp_pressure_ok,
+                 &in.supply_ok,   &in.scan_parked, &in.in_cut_window, &in.scan_link_ok,  &in.cut_link_ok};
     for (int k = 0; k < 10; ++k) *f[k] = (bits >> k & 1) != 0;
     const bool allowed = check(kCutter, in) == nullptr;
     const bool spec = in.terminal_ok && in.estop_ok && in.guard_ok && in.clamps_closed && in.clamp_pressure_ok &&

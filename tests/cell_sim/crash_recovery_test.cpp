@@ -24,8 +24,8 @@ pid_t spawn(const std::string& out_dir, const std::string& report) {
       dup2(devnull, 1);
       dup2(devnull, 2);
     }
-    execl(OVICUT_BINARY, OVICUT_BINARY, "sim", "--carcasses", "1", "--out", out_dir.c_str(), "--report",
-          report.c_str(), static_cast<char*>(nullptr));
+    execl(OVICUT_BINARY, OVICUT_BINARY, "sim", "--carcasses", "1", "--out", out_dir.c_str(), "--report", report.c_str(),
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   return pid;
@@ -106,6 +106,7 @@ TEST(CrashRecovery, KilledMidCycleRestartsAbortedAndScansAgain) {
   EXPECT_TRUE(same_carcass) << "the carcass in the cell kept its id " << id;
   EXPECT_TRUE(scanned);
   EXPECT_FALSE(cut_before_scan) << "a cut ran before the new scan (I8)";
-  test::expect_complete_journal(std::vector<app::JournalRecord>(all.begin() + static_cast<long>(records_before), all.end()));
+  test::expect_complete_journal(
+      std::vector<app::JournalRecord>(all.begin() + static_cast<long>(records_before), all.end()));
   std::filesystem::remove_all(dir);
 }

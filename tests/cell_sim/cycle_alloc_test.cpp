@@ -28,7 +28,8 @@ TEST(CycleAllocation, NoneOverACycleToThePlan) {
   const auto r = sim.run();
   ASSERT_EQ(r.carcasses.size(), 1u) << r.end_state;
   EXPECT_GT(r.steps, 10000u);
-  EXPECT_EQ(test::AllocCounter::allocations(), 0u) << test::AllocCounter::bytes() << " bytes over " << r.steps << " cycles";
+  EXPECT_EQ(test::AllocCounter::allocations(), 0u)
+      << test::AllocCounter::bytes() << " bytes over " << r.steps << " cycles";
 }
 
 // The counter must see an allocation made inside the armed cycle.

@@ -56,7 +56,7 @@ bool harmless(const std::string& f, app::Phase p) {
   const bool after_scan = p >= P::ScanPark;
   if (f == "scan_failed") return after_scan;  // no scan left to fail
   if (f == "plan_rejected") return p >= P::Plan;
-  if (f == "cutter_fault") return after_cut;   // the cutter is not used again
+  if (f == "cutter_fault") return after_cut;         // the cutter is not used again
   if (f == "scan_robot.stop_mid_path") return true;  // the scanning robot runs no paths
   if (f == "cut_robot.stop_mid_path") return after_cut;
   if (f == "scan_robot.command_refused") return after_scan;  // no scanning-robot command left
@@ -151,8 +151,7 @@ TEST(FaultMatrixCalibration, ExpiredCalibrationStopsBeforeMotion) {
   const auto r = sim.run();
   EXPECT_TRUE(r.carcasses.empty());
   EXPECT_EQ(r.end_state, "Stopped");
-  EXPECT_TRUE(sim.cell().alarms().active(app::AlarmCode::CalibrationInvalid) ||
-              sim.cell().alarms().raised_total() > 0);
+  EXPECT_TRUE(sim.cell().alarms().active(app::AlarmCode::CalibrationInvalid) || sim.cell().alarms().raised_total() > 0);
   EXPECT_FALSE(r.ok);
 }
 

@@ -62,7 +62,7 @@ TEST(ConfigLoad, EmbeddedEqualsShippedFile) {
 TEST(ConfigLoad, RpyConvention) {
   // rpy_deg = [roll, pitch, yaw] means R = Rz(yaw) Ry(pitch) Rx(roll).
   std::string text(config::embedded_sim_toml());
-  const std::string from = "tool = { position_mm = [0, 0, 350], quaternion = [0, 1, 0, 0] }";
+  const std::string from = "tool = { position_mm = [0, 0, 150], quaternion = [0, 1, 0, 0] }";
   const auto at = text.find(from);
   ASSERT_NE(at, std::string::npos);
   text.replace(at, from.size(), "tool = { position_mm = [1, 2, 3], rpy_deg = [0, 0, 90] }");

@@ -105,8 +105,7 @@ void check_filter(const Socket& tx, const Socket& rx) {
   ok = ok && send_frame(tx, 0x124, 0x24) && send_frame(tx, 0x123, 0x23);
   can_frame f{};
   const bool got = ok && recv_frame(rx, f);
-  check("filter", got && f.can_id == 0x123 && f.data[0] == 0x23,
-        "expected only 0x123 behind a filter for 0x123");
+  check("filter", got && f.can_id == 0x123 && f.data[0] == 0x23, "expected only 0x123 behind a filter for 0x123");
   can_frame extra{};
   check("filter_drops", !recv_frame(rx, extra), "a frame passed that the filter should drop");
 }
@@ -116,8 +115,7 @@ void check_loopback(const Socket& tx, const Socket& rx) {
   bool ok = ::setsockopt(tx.fd(), SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &on, sizeof on) == 0;
   ok = ok && send_frame(tx, 0x123, 0x5A);
   can_frame f{};
-  check("loopback_other", ok && recv_frame(rx, f) && f.data[7] == 0x5A,
-        "second socket did not see the frame");
+  check("loopback_other", ok && recv_frame(rx, f) && f.data[7] == 0x5A, "second socket did not see the frame");
   can_frame own{};
   check("loopback_own", ok && recv_frame(tx, own) && own.can_id == 0x123,
         "sender did not see its own frame with RECV_OWN_MSGS");
@@ -138,22 +136,21 @@ void check_error_frames(const Socket& tx, const Socket& rx, const Socket& plain)
   drain(plain);
   // A bus-off error frame as a controller driver would raise it.
   if (!send_frame(tx, CAN_ERR_FLAG | CAN_ERR_BUSOFF, 0)) {
-    std::printf("INFO err_inject: write of an error frame refused (errno %d %s)\n", errno,
-                std::strerror(errno));
+    std::printf("INFO err_inject: write of an error frame refused (errno %d %s)\n", errno, std::strerror(errno));
     return;
   }
   can_frame f{};
   if (!recv_frame(rx, f)) {
-    std::printf("INFO err_inject: vcan did not pass an injected error frame; "
-                "error-state handling is tested through the decoder only\n");
+    std::printf(
+        "INFO err_inject: vcan did not pass an injected error frame; "
+        "error-state handling is tested through the decoder only\n");
     return;
   }
   std::printf("INFO err_inject: vcan passes injected error frames\n");
   check("err_inject", (f.can_id & CAN_ERR_FLAG) != 0 && (f.can_id & CAN_ERR_BUSOFF) != 0,
         "received frame is not the bus-off error frame");
   can_frame leaked{};
-  check("err_inject_masked", !recv_frame(plain, leaked),
-        "a socket without an error mask received an error frame");
+  check("err_inject_masked", !recv_frame(plain, leaked), "a socket without an error mask received an error frame");
 }
 
 void check_link_down(const Socket& tx, const Socket& rx) {

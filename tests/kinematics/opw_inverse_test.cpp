@@ -67,8 +67,8 @@ void round_trip(const test::Arm& arm, std::uint64_t seed, int n) {
   }
   EXPECT_GT(solutions, 4 * n);  // most poses have 8 (at least 4) solutions
   EXPECT_LT(skipped_bits, n / 100 + 1);
-  std::printf("%s: %d samples, %d solutions, worst |dt| %.3g mm, worst |dR| %.3g\n", arm.name.c_str(), n,
-              solutions, worst_pos, worst_rot);
+  std::printf("%s: %d samples, %d solutions, worst |dt| %.3g mm, worst |dR| %.3g\n", arm.name.c_str(), n, solutions,
+              worst_pos, worst_rot);
 }
 
 TEST(KinInverse, RoundTripIrb1600) { round_trip(test::abb_arms()[0], 11, 5000); }
@@ -83,8 +83,7 @@ TEST(KinInverse, ZeroPoseHasEightDistinctSolutionsWithBranchZeroAtZero) {
     EXPECT_LT(test::joints_diff_mod_2pi(s.q[0], Joints{}), 1e-12) << arm.name;
     for (int a = 0; a < kBranchCount; ++a)
       for (int b = a + 1; b < kBranchCount; ++b)
-        EXPECT_GT(test::joints_diff_mod_2pi(s.q[static_cast<std::size_t>(a)], s.q[static_cast<std::size_t>(b)]),
-                  1e-3)
+        EXPECT_GT(test::joints_diff_mod_2pi(s.q[static_cast<std::size_t>(a)], s.q[static_cast<std::size_t>(b)]), 1e-3)
             << arm.name << " " << a << " " << b;
   }
 }

@@ -21,7 +21,7 @@ using hal::ms_to_ns;
 using test::AllocCounter;
 using test::AllocScope;
 
-#define REQUIRE_COUNTER()                                                                  \
+#define REQUIRE_COUNTER() \
   if (!AllocCounter::available()) GTEST_SKIP() << "allocation counting unavailable under the sanitizers"
 
 TEST(NoAlloc, CounterSeesAnAllocation) {

@@ -28,7 +28,8 @@ struct Loopback {
   }
 };
 
-void report(benchmark::State& state, std::vector<hal::Nanos>& t, std::size_t n, std::size_t allocs, std::size_t failures) {
+void report(benchmark::State& state, std::vector<hal::Nanos>& t, std::size_t n, std::size_t allocs,
+            std::size_t failures) {
   std::sort(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(n));
   if (n > 0) {
     state.counters["median_us"] = static_cast<double>(t[n / 2]) / 1e3;

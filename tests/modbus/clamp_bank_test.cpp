@@ -86,7 +86,7 @@ struct FaultCase {
   VtFault fault;
   bool inject_when_closed;  // false: armed from the start, then close
   ClampFault expect;
-  bool both_clamps;         // the fault reaches clamp 2 too
+  bool both_clamps;           // the fault reaches clamp 2 too
   hal::Nanos by_min, by_max;  // fault time after the close command (armed) or the injection (closed)
 };
 
@@ -337,7 +337,12 @@ TEST(ClampBankTcp, ClosesAndTimesOutAStuckClampOverLoopback) {
     vt.set_outputs(out);
   };
   auto run_until = [&](auto pred, hal::Nanos limit) {
-    return test::wait_until([&] { cycle(); return pred(); }, limit);
+    return test::wait_until(
+        [&] {
+          cycle();
+          return pred();
+        },
+        limit);
   };
   ASSERT_TRUE(run_until([&] { return bank.all_open(); }, ms_to_ns(2000)));
   const hal::Nanos t0 = clock.now();

@@ -27,7 +27,8 @@ sim::VtModelParams no_watchdog() {
 class MasterServer : public ::testing::Test {
  protected:
   void SetUp() override {
-    server_ = std::make_unique<sim::ValveTerminalServer>(cfg_.valve_terminal.map, sim::VtServerOptions{}, no_watchdog());
+    server_ =
+        std::make_unique<sim::ValveTerminalServer>(cfg_.valve_terminal.map, sim::VtServerOptions{}, no_watchdog());
     auto port = server_->start();
     ASSERT_TRUE(port.has_value()) << "server start: errno " << port.error();
     opt_.port = *port;
@@ -70,7 +71,8 @@ TEST_F(MasterServer, WritesCoilsAndRegistersThatReadBack) {
   std::array<std::uint8_t, 5> back{};
   ASSERT_TRUE(master_->read_coils(0, back));
   EXPECT_EQ(back, on);
-  EXPECT_TRUE(server_->with_model([](sim::ValveTerminalModel& m) { return m.coil(0) && m.coil(3) && m.coil(4) && !m.coil(1); }));
+  EXPECT_TRUE(server_->with_model(
+      [](sim::ValveTerminalModel& m) { return m.coil(0) && m.coil(3) && m.coil(4) && !m.coil(1); }));
 
   ASSERT_TRUE(master_->write_register(0, 4321));
   const std::array<std::uint16_t, 3> regs{11, 22, 33};

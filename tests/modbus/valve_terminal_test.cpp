@@ -38,10 +38,17 @@ class VtThread : public ::testing::Test {
   // The control cycle: keeps setting `out` while waiting for pred.
   template <typename Pred>
   bool cycle_until(const drivers::VtOutputs& out, Pred&& pred, hal::Nanos limit) {
-    return test::wait_until([&] { vt_->set_outputs(out); return pred(); }, limit);
+    return test::wait_until(
+        [&] {
+          vt_->set_outputs(out);
+          return pred();
+        },
+        limit);
   }
   template <typename F>
-  auto model(F&& f) { return server_->with_model(std::forward<F>(f)); }
+  auto model(F&& f) {
+    return server_->with_model(std::forward<F>(f));
+  }
 
   config::CellConfig cfg_;
   hal::SystemClock clock_;
@@ -70,29 +77,30 @@ TEST_F(VtThread, OutputsReachTheCoilsAndTheHeartbeatKeepsTheWatchdogQuiet) {
   drivers::VtOutputs out;
   out.cutter_on = true;
   const auto cutter = cfg_.valve_terminal.map.cutter_on;
-  ASSERT_TRUE(cycle_until(out, [&] { return model([&](sim::ValveTerminalModel& m) { return m.coil(cutter); }); },
-                          ms_to_ns(2000)));
-  ASSERT_TRUE(cycle_until(out, [&] { return vt_->inputs().cutter_running; }, ms_to_ns(1000)));
+  ASSERT_TRUE(cycle_until(
+      out, [&] { return model([&](sim::ValveTerminalModel& m) { return m.coil(cutter); }); }, ms_to_ns(2000)));
+  ASSERT_TRUE(cycle_until(
+      out, [&] { return vt_->inputs().cutter_running; }, ms_to_ns(1000)));
   const auto hb0 = vt_->stats().heartbeat;
   // 1.5 s: longer than the terminal's 1 s watchdog.
-  EXPECT_FALSE(cycle_until(out, [&] { return model([](sim::ValveTerminalModel& m) { return m.watchdog_tripped(); }); },
-                           ms_to_ns(1500)));
+  EXPECT_FALSE(cycle_until(
+      out, [&] { return model([](sim::ValveTerminalModel& m) { return m.watchdog_tripped(); }); }, ms_to_ns(1500)));
   EXPECT_TRUE(model([&](sim::ValveTerminalModel& m) { return m.coil(cutter); }));
   EXPECT_EQ(model([](sim::ValveTerminalModel& m) { return m.watchdog_trips(); }), 0U);
   const auto hb1 = vt_->stats().heartbeat;
   // heartbeat_period 50 ms: about 30 changes in 1.5 s
   EXPECT_GE(static_cast<std::uint16_t>(hb1 - hb0), 15);
   out.cutter_on = false;
-  EXPECT_TRUE(cycle_until(out, [&] { return !model([&](sim::ValveTerminalModel& m) { return m.coil(cutter); }); },
-                          ms_to_ns(1000)));
+  EXPECT_TRUE(cycle_until(
+      out, [&] { return !model([&](sim::ValveTerminalModel& m) { return m.coil(cutter); }); }, ms_to_ns(1000)));
 }
 
 TEST_F(VtThread, WatchdogSwitchesTheCoilsOffWhenTheHeartbeatStops) {
   drivers::VtOutputs out;
   out.cutter_on = true;
   const auto cutter = cfg_.valve_terminal.map.cutter_on;
-  ASSERT_TRUE(cycle_until(out, [&] { return model([&](sim::ValveTerminalModel& m) { return m.coil(cutter); }); },
-                          ms_to_ns(2000)));
+  ASSERT_TRUE(cycle_until(
+      out, [&] { return model([&](sim::ValveTerminalModel& m) { return m.coil(cutter); }); }, ms_to_ns(2000)));
   vt_->stop_thread();  // the controller dies: coils stay as last written, the heartbeat freezes
   const hal::Nanos t0 = clock_.now();
   EXPECT_FALSE(test::wait_until([&] { return model([](sim::ValveTerminalModel& m) { return m.watchdog_tripped(); }); },
@@ -109,8 +117,8 @@ TEST_F(VtThread, AStalledCycleHasItsCoilsSwitchedOff) {
   drivers::VtOutputs out;
   out.cutter_on = true;
   const auto cutter = cfg_.valve_terminal.map.cutter_on;
-  ASSERT_TRUE(cycle_until(out, [&] { return model([&](sim::ValveTerminalModel& m) { return m.coil(cutter); }); },
-                          ms_to_ns(2000)));
+  ASSERT_TRUE(cycle_until(
+      out, [&] { return model([&](sim::ValveTerminalModel& m) { return m.coil(cutter); }); }, ms_to_ns(2000)));
   // No more set_outputs: after stale_ms the I/O thread writes everything off.
   ASSERT_TRUE(test::wait_until([&] { return !model([&](sim::ValveTerminalModel& m) { return m.coil(cutter); }); },
                                ms_to_ns(1000)));
@@ -187,10 +195,23 @@ TEST(VtConfig, RefusesAMapItCannotServe) {
 TEST(VtLockstep, RemappedAddressesAreHonoured) {
   config::CellConfig cfg;
   auto& m = cfg.valve_terminal.map;
-  m.clamp1_close = 20; m.clamp1_open = 21; m.clamp2_close = 10; m.clamp2_open = 11; m.cutter_on = 40;
-  m.clamp1_closed = 100; m.clamp1_opened = 101; m.clamp2_closed = 102; m.clamp2_opened = 103;
-  m.carcass_present = 7; m.estop_ok = 50; m.guard_ok = 51; m.cutter_running = 52;
-  m.supply_pressure = 30; m.clamp1_pressure = 31; m.clamp2_pressure = 60; m.heartbeat = 9;
+  m.clamp1_close = 20;
+  m.clamp1_open = 21;
+  m.clamp2_close = 10;
+  m.clamp2_open = 11;
+  m.cutter_on = 40;
+  m.clamp1_closed = 100;
+  m.clamp1_opened = 101;
+  m.clamp2_closed = 102;
+  m.clamp2_opened = 103;
+  m.carcass_present = 7;
+  m.estop_ok = 50;
+  m.guard_ok = 51;
+  m.cutter_running = 52;
+  m.supply_pressure = 30;
+  m.clamp1_pressure = 31;
+  m.clamp2_pressure = 60;
+  m.heartbeat = 9;
   test::SimRig r(cfg);
   r.cycle();
   EXPECT_TRUE(r.in.valid);

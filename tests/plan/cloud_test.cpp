@@ -21,7 +21,7 @@ TEST(VoxelGrid, OneCentroidPerVoxelAndMergeAddsUp) {
   g.reserve(100, 2.f);
   h.reserve(100, 2.f);
   EXPECT_TRUE(g.insert(Point(0.5f, 0.5f, 0.5f)));
-  EXPECT_TRUE(g.insert(Point(1.5f, 1.5f, 1.5f)));  // same voxel
+  EXPECT_TRUE(g.insert(Point(1.5f, 1.5f, 1.5f)));   // same voxel
   EXPECT_TRUE(g.insert(Point(-0.5f, 0.5f, 0.5f)));  // x < 0: another
   EXPECT_TRUE(h.insert(Point(1.0f, 1.0f, 1.0f)));
   EXPECT_TRUE(g.merge(h));

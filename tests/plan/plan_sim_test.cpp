@@ -26,9 +26,10 @@ void check_plan(const config::CellConfig& cfg, const sim::CarcassModel& carcass,
   const auto& t = carcass.truth();
   const auto& L = p.landmarks;
   if (std::getenv("OVICUT_PLAN_VERBOSE"))
-    std::printf("dz_neck %+.2f dz_foreleg %+.2f dz_hindleg %+.2f tips %+.2f %+.2f centre %+.1f %+.1f\n", L.z_neck - t.z_neck,
-                L.z_foreleg - t.z_foreleg, L.z_hindleg - t.z_hindleg, L.foreleg_tip[0].z() - t.foreleg_tip[0].z(),
-                L.foreleg_tip[1].z() - t.foreleg_tip[1].z(), L.centre.x() - t.centre.x(), L.centre.y() - t.centre.y());
+    std::printf("dz_neck %+.2f dz_foreleg %+.2f dz_hindleg %+.2f tips %+.2f %+.2f centre %+.1f %+.1f\n",
+                L.z_neck - t.z_neck, L.z_foreleg - t.z_foreleg, L.z_hindleg - t.z_hindleg,
+                L.foreleg_tip[0].z() - t.foreleg_tip[0].z(), L.foreleg_tip[1].z() - t.foreleg_tip[1].z(),
+                L.centre.x() - t.centre.x(), L.centre.y() - t.centre.y());
   EXPECT_NEAR(L.z_neck, t.z_neck, 2.0);
   // z_foreleg: the sim's truth takes each tip on the end sphere's equator,
   // which the scanners see only at grazing angles; its own visible_truth()
@@ -40,16 +41,18 @@ void check_plan(const config::CellConfig& cfg, const sim::CarcassModel& carcass,
   EXPECT_NEAR(L.centre.x(), t.centre.x(), 20.0);
   EXPECT_NEAR(L.centre.y(), t.centre.y(), 8.0);
   for (int s = 0; s < 2; ++s) {
-    EXPECT_NEAR(L.foreleg_tip[static_cast<std::size_t>(s)].z(), t.foreleg_tip[static_cast<std::size_t>(s)].z(), 10.0) << "tip " << s;
+    EXPECT_NEAR(L.foreleg_tip[static_cast<std::size_t>(s)].z(), t.foreleg_tip[static_cast<std::size_t>(s)].z(), 10.0)
+        << "tip " << s;
   }
-  st.lm = std::max({st.lm, std::abs(L.z_neck - t.z_neck), std::abs(L.z_foreleg - t.z_foreleg),
-                    std::abs(L.z_hindleg - t.z_hindleg)});
+  st.lm = std::max(
+      {st.lm, std::abs(L.z_neck - t.z_neck), std::abs(L.z_foreleg - t.z_foreleg), std::abs(L.z_hindleg - t.z_hindleg)});
   const auto zt = carcass.cut_heights(cfg.cutting);
   const std::array<int, 6> ids{1, 3, 4, 5, 6, 7};
   const double s = cfg.cutting.waypoint_spacing_mm;
   for (std::size_t k = 0; k < 6; ++k) {
     const plan::Cut& c = p.cuts[static_cast<std::size_t>(ids[k] - 1)];
-    EXPECT_NEAR(c.plane_point.z(), zt[k], k == 0 ? 2.0 : 3.5) << "cut " << ids[k];  // cuts 3..7 inherit z_foreleg's error
+    EXPECT_NEAR(c.plane_point.z(), zt[k], k == 0 ? 2.0 : 3.5)
+        << "cut " << ids[k];  // cuts 3..7 inherit z_foreleg's error
     st.plane = std::max(st.plane, std::abs(c.plane_point.z() - zt[k]));
     ASSERT_GE(c.waypoints.size(), 5u) << "cut " << c.id;
     // low-y end to high-y end, parts in turn, spaced as configured
@@ -131,7 +134,7 @@ TEST_P(PlanSim, RandomCarcassesMatchTheTruth) {
 }
 
 // Refusals, on the nominal carcass: each names what is wrong; reachability
-// with the shipped tool frame names the cut and the waypoint.
+// refused names the cut and the waypoint.
 TEST(PlanSimRefusals, EachSaysWhich) {
   const config::CellConfig& cfg = test::sim_config();
   const plan::PlanParams base = app::plan_params_from_config(cfg, cfg.sim.true_Y);
@@ -187,7 +190,8 @@ TEST(PlanSimRefusals, EachSaysWhich) {
     g2.reserve(base.max_voxels, static_cast<float>(base.voxel_mm));
     cloud::CropSet crop;
     const auto& t = carcass.truth();
-    crop.add(cloud::Box{cloud::Point(0, static_cast<float>(t.centre.y() + 0.5 * t.body_width_cut4 - 5), 0), cloud::Point(5000, 5000, static_cast<float>(t.z_neck + 500))});
+    crop.add(cloud::Box{cloud::Point(0, static_cast<float>(t.centre.y() + 0.5 * t.body_width_cut4 - 5), 0),
+                        cloud::Point(5000, 5000, static_cast<float>(t.z_neck + 500))});
     cloud::MergeCounts counts;
     for (std::size_t i = 0; i < set.clouds.size(); ++i)
       cloud::merge_scan(cloud::to_float(cloud::scan_to_base(cfg.sim.true_Y, set.flange[i], cfg.sim.true_X)), crop,
@@ -200,16 +204,18 @@ TEST(PlanSimRefusals, EachSaysWhich) {
     EXPECT_NE(std::string(r.error().message.data()).find("high-y side"), std::string::npos);
   }
   {
-    // the shipped tool frame (blade along the flange axis) cannot reach the
-    // back of the carcass, which faces away from the cutting robot
-    const auto e = run(base);
+    // a cutter 1.5 m long folds the arm past its joint limits on the back
+    auto q = base;
+    q.tool.t = Vec3(0, 0, 1500);
+    const auto e = run(q);
     EXPECT_EQ(e.code, plan::PlanErrorCode::Unreachable);
     EXPECT_GE(e.cut, 1);
     EXPECT_LE(e.cut, 7);
     const std::string m = e.message.data();
     EXPECT_NE(m.find("cut " + std::to_string(e.cut) + ":"), std::string::npos) << m;
     EXPECT_TRUE(m.find("waypoint " + std::to_string(e.waypoint) + " unreachable") != std::string::npos ||
-                m.find("approach unreachable") != std::string::npos || m.find("retract unreachable") != std::string::npos)
+                m.find("approach unreachable") != std::string::npos ||
+                m.find("retract unreachable") != std::string::npos)
         << m;
   }
 }

@@ -68,7 +68,9 @@ TEST(ScanReader, AsciiAndBinaryGiveIdenticalClouds) {
 }
 
 TEST(ScanReader, DoubleCoordinates) {
-  std::string h = "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty double x\nproperty double y\nproperty double z\nend_header\n";
+  std::string h =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty double x\nproperty double y\nproperty double "
+      "z\nend_header\n";
   const double v[3] = {1.25, 2.5, -3.75};
   h.append(reinterpret_cast<const char*>(v), 24);
   ScanReader r;
@@ -80,16 +82,23 @@ TEST(ScanReader, DoubleCoordinates) {
 TEST(ScanReader, RefusesMalformedFiles) {
   std::vector<std::array<float, 3>> pts{{1, 2, 3}, {4, 5, 6}};
   EXPECT_EQ(refuse("plx\n"), "scan.ply:1: bad header: first line is not \"ply\"");
-  EXPECT_NE(refuse("ply\nformat binary_big_endian 1.0\nend_header\n").find("scan.ply:2: unsupported format"), std::string::npos);
+  EXPECT_NE(refuse("ply\nformat binary_big_endian 1.0\nend_header\n").find("scan.ply:2: unsupported format"),
+            std::string::npos);
   EXPECT_NE(refuse("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n")
-                .find("scan.ply:3: bad header: vertex has no z property"), std::string::npos);
-  EXPECT_NE(refuse("ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\nproperty float y\nproperty float z\nend_header\n0 0 0\n")
-                .find("scan.ply:3: bad header: vertex property x must be float or double"), std::string::npos);
-  EXPECT_NE(refuse("ply\nformat ascii 1.0\nelement vertex 1\nproperty fluffy x\nend_header\n").find("scan.ply:4: bad header: unknown property type"),
+                .find("scan.ply:3: bad header: vertex has no z property"),
             std::string::npos);
-  EXPECT_NE(refuse("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n").find("no end_header"),
+  EXPECT_NE(refuse("ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\nproperty float y\nproperty float "
+                   "z\nend_header\n0 0 0\n")
+                .find("scan.ply:3: bad header: vertex property x must be float or double"),
             std::string::npos);
-  EXPECT_NE(refuse("ply\nformat ascii 1.0\nbanana\nend_header\n").find("scan.ply:3: bad header: unknown keyword"), std::string::npos);
+  EXPECT_NE(refuse("ply\nformat ascii 1.0\nelement vertex 1\nproperty fluffy x\nend_header\n")
+                .find("scan.ply:4: bad header: unknown property type"),
+            std::string::npos);
+  EXPECT_NE(refuse("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n")
+                .find("no end_header"),
+            std::string::npos);
+  EXPECT_NE(refuse("ply\nformat ascii 1.0\nbanana\nend_header\n").find("scan.ply:3: bad header: unknown keyword"),
+            std::string::npos);
   // count larger than the data
   std::string asc = ascii_ply(pts);
   asc.replace(asc.find("vertex 2"), 8, "vertex 3");
@@ -97,7 +106,8 @@ TEST(ScanReader, RefusesMalformedFiles) {
   std::string bin = binary_ply(pts, false);
   bin.resize(bin.size() - 4);
   const std::string e = refuse(bin);
-  EXPECT_NE(e.find("scan.ply: byte " + std::to_string(bin.size()) + ": count larger than the data"), std::string::npos) << e;
+  EXPECT_NE(e.find("scan.ply: byte " + std::to_string(bin.size()) + ": count larger than the data"), std::string::npos)
+      << e;
   // NaN: text names the line, binary the byte
   std::string nan_a = ascii_ply(pts);
   nan_a.replace(nan_a.find("4 5 6"), 5, "4 nan 6");
@@ -133,7 +143,8 @@ TEST(CalibXY, ReadsXAndYOnlyAndRefusesBadShapes) {
   auto shape = parse_calib_xy("{\n\"X\": [[1,0,0],[0,1,0],[0,0,1]],\n\"Y\": 1}", "calib.json");
   ASSERT_FALSE(shape.has_value());
   EXPECT_EQ(shape.error().what, "calib.json:2: X: expected a 4x4 matrix (4 rows of 4 numbers)");
-  auto rot = parse_calib_xy("{\"X\": [[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], \"Y\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}", "c.json");
+  auto rot = parse_calib_xy(
+      "{\"X\": [[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], \"Y\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}", "c.json");
   ASSERT_FALSE(rot.has_value());
   EXPECT_NE(rot.error().what.find("X: rotation not orthonormal"), std::string::npos);
   auto syn = parse_calib_xy("{\n\"X\": [1,\n", "c.json");

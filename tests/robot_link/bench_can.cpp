@@ -48,8 +48,14 @@ BENCHMARK(BM_VirtualBus)->Arg(1)->Arg(64)->Arg(512);
 void BM_UdpTransport(benchmark::State& state) {
   hal::SystemClock clock;
   sim::UdpCanBus a(clock), b(clock);
-  if (!b.open("127.0.0.1:0", "127.0.0.1:0")) { state.SkipWithError("udp open"); return; }
-  if (!a.open("127.0.0.1:0", "127.0.0.1:" + std::to_string(b.local_port()))) { state.SkipWithError("udp open"); return; }
+  if (!b.open("127.0.0.1:0", "127.0.0.1:0")) {
+    state.SkipWithError("udp open");
+    return;
+  }
+  if (!a.open("127.0.0.1:0", "127.0.0.1:" + std::to_string(b.local_port()))) {
+    state.SkipWithError("udp open");
+    return;
+  }
   const int batch = static_cast<int>(state.range(0));
   hal::CanFrame f = frame(), g;
   std::int64_t got = 0;
@@ -59,7 +65,11 @@ void BM_UdpTransport(benchmark::State& state) {
     int sent = 0;
     for (int i = 0; i < batch; ++i) sent += a.send(f) == hal::SendResult::Sent;
     for (int k = 0; k < sent;) {
-      if (b.receive(g)) { ++k; ++got; continue; }
+      if (b.receive(g)) {
+        ++k;
+        ++got;
+        continue;
+      }
       if (!b.wait_readable(100)) break;  // a datagram lost: do not hang
     }
   }

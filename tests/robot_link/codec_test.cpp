@@ -15,7 +15,7 @@ const LinkIds kIds{0x100, 3};
 
 TEST(LinkCrc, CheckValues) {
   const char* s = "123456789";
-  EXPECT_EQ(crc8(reinterpret_cast<const std::uint8_t*>(s), 9), 0xDF);        // CRC-8/AUTOSAR
+  EXPECT_EQ(crc8(reinterpret_cast<const std::uint8_t*>(s), 9), 0xDF);          // CRC-8/AUTOSAR
   EXPECT_EQ(crc32(reinterpret_cast<const std::uint8_t*>(s), 9), 0xCBF43926u);  // CRC-32/ISO-HDLC
 }
 
@@ -115,7 +115,10 @@ TEST(LinkCodec, EveryOneAndTwoBitErrorIsCaught) {
         hal::CanFrame g = f;
         g.data[static_cast<std::size_t>(i / 8)] ^= static_cast<std::uint8_t>(1u << (i % 8));
         if (j != i) g.data[static_cast<std::size_t>(j / 8)] ^= static_cast<std::uint8_t>(1u << (j % 8));
-        CommandFrame c; StatusFrame s; PathDataFrame d; PoseFrame p;
+        CommandFrame c;
+        StatusFrame s;
+        PathDataFrame d;
+        PoseFrame p;
         EXPECT_NE(decode(g, kIds, c), DecodeResult::Ok);
         EXPECT_NE(decode(g, kIds, s), DecodeResult::Ok);
         EXPECT_NE(decode(g, kIds, d), DecodeResult::Ok);

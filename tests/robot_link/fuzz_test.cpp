@@ -56,14 +56,21 @@ TEST(LinkFuzz, MutatedValidFramesAreRejected) {
   for (int i = 0; i < 100000; ++i) {
     hal::CanFrame f;
     switch (rng() % 4) {
-      case 0: f = encode(kIds, CommandFrame{static_cast<std::uint8_t>(1 + rng() % 255), RobotCommand::RunPath, 3,
-                                            static_cast<std::int32_t>(rng() % 1000)}); break;
-      case 1: f = encode(kIds, StatusFrame{static_cast<std::uint8_t>(rng()), status_bit::kReady, 0, 1, 2,
-                                           static_cast<std::uint16_t>(rng())}); break;
-      case 2: f = encode(kIds, PathDataFrame{static_cast<std::uint16_t>(rng() % 8191), 2,
-                                             static_cast<std::int32_t>(rng()), 4}); break;
-      default: f = encode(kIds, PoseFrame{static_cast<std::uint8_t>(1 + rng() % 255), 7,
-                                          static_cast<std::int32_t>(rng())}); break;
+      case 0:
+        f = encode(kIds, CommandFrame{static_cast<std::uint8_t>(1 + rng() % 255), RobotCommand::RunPath, 3,
+                                      static_cast<std::int32_t>(rng() % 1000)});
+        break;
+      case 1:
+        f = encode(kIds, StatusFrame{static_cast<std::uint8_t>(rng()), status_bit::kReady, 0, 1, 2,
+                                     static_cast<std::uint16_t>(rng())});
+        break;
+      case 2:
+        f = encode(kIds,
+                   PathDataFrame{static_cast<std::uint16_t>(rng() % 8191), 2, static_cast<std::int32_t>(rng()), 4});
+        break;
+      default:
+        f = encode(kIds, PoseFrame{static_cast<std::uint8_t>(1 + rng() % 255), 7, static_cast<std::int32_t>(rng())});
+        break;
     }
     const int flips = 1 + static_cast<int>(rng() % 3);
     std::uint64_t done = 0;

@@ -30,7 +30,9 @@ struct Rig {
   bool link_running = true;
 
   explicit Rig(sim::RobotSimConfig rc = robot_config())
-      : rcfg(std::move(rc)), link(link_config(), bus.endpoint(0), gate, 400, 0x5A), robot(rcfg, bus.endpoint(1)),
+      : rcfg(std::move(rc)),
+        link(link_config(), bus.endpoint(0), gate, 400, 0x5A),
+        robot(rcfg, bus.endpoint(1)),
         spy(bus.endpoint(2)) {
     seen.reserve(200000);
   }

@@ -24,7 +24,8 @@ TEST(RobotLinkAlloc, NoAllocationAfterStartUp) {
     for (int carcass = 0; carcass < 3; ++carcass) {
       ASSERT_TRUE(r.link.go_scan_pose(carcass % 3));
       for (int i = 0; i < 3000 && !(r.link.status().in_position && r.link.status().target == carcass % 3 &&
-                                    !r.link.status().busy && r.link.status().flange_valid); ++i)
+                                    !r.link.status().busy && r.link.status().flange_valid);
+           ++i)
         r.tick();
       ASSERT_TRUE(r.link.park());
       for (int i = 0; i < 3000 && !(r.link.status().in_safe_zone && !r.link.status().busy); ++i) r.tick();
@@ -36,7 +37,8 @@ TEST(RobotLinkAlloc, NoAllocationAfterStartUp) {
       ASSERT_TRUE(r.link.status().path_done);
       ASSERT_TRUE(r.link.sterilise(200));
       for (int i = 0; i < 5000 && !(r.link.status().in_safe_zone && !r.link.status().busy &&
-                                    r.link.command_state() == drivers::CommandState::Accepted); ++i)
+                                    r.link.command_state() == drivers::CommandState::Accepted);
+           ++i)
         r.tick();
       ++done;
     }

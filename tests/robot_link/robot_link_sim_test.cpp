@@ -317,10 +317,12 @@ TEST(RobotLinkSim, CorruptedFramesAreRejectedBothWays) {
   ASSERT_TRUE(r.link.go_scan_pose(1));
   r.run_until([&] { return r.link.command_state() != CommandState::Pending; }, 3000);
   ASSERT_EQ(r.link.command_state(), CommandState::Accepted);
-  ASSERT_TRUE(r.run_until([&] {
-    const auto& s = r.link.status();
-    return s.valid && !s.moving && s.in_position && s.target == 1;
-  }, 8000));
+  ASSERT_TRUE(r.run_until(
+      [&] {
+        const auto& s = r.link.status();
+        return s.valid && !s.moving && s.in_position && s.target == 1;
+      },
+      8000));
   // A pose is 8 frames: ask again until one arrives whole (retries ride out lost acks).
   for (int i = 0; i < 30 && !r.link.status().flange_valid; ++i) {
     if (r.link.command_state() != CommandState::Pending) (void)r.link.request_pose();
@@ -402,7 +404,10 @@ TEST(RobotLinkSim, ReorderedAndReplayedFramesAreRejected) {
   // A replayed status frame is stale too.
   hal::CanFrame old_status{};
   for (const auto& f : r.seen)
-    if (f.id == r.link.ids().id(Function::Status)) { old_status = f; break; }
+    if (f.id == r.link.ids().id(Function::Status)) {
+      old_status = f;
+      break;
+    }
   const auto stale2 = r.link.counters().rx_stale;
   ASSERT_EQ(r.spy.send(old_status), hal::SendResult::Sent);
   r.run_ms(2);

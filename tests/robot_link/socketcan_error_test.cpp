@@ -40,9 +40,12 @@ TEST(SocketCanErrorDecoder, PassiveWarningActive) {
 }
 
 TEST(SocketCanErrorDecoder, Counters) {
-  EXPECT_EQ(next_bus_state(BusState::ErrorActive, decode_can_error(CAN_ERR_CNT, data(0, 128, 0))), BusState::ErrorPassive);
-  EXPECT_EQ(next_bus_state(BusState::ErrorActive, decode_can_error(CAN_ERR_CNT, data(0, 0, 200))), BusState::ErrorPassive);
-  EXPECT_EQ(next_bus_state(BusState::ErrorPassive, decode_can_error(CAN_ERR_CNT, data(0, 127, 127))), BusState::ErrorActive);
+  EXPECT_EQ(next_bus_state(BusState::ErrorActive, decode_can_error(CAN_ERR_CNT, data(0, 128, 0))),
+            BusState::ErrorPassive);
+  EXPECT_EQ(next_bus_state(BusState::ErrorActive, decode_can_error(CAN_ERR_CNT, data(0, 0, 200))),
+            BusState::ErrorPassive);
+  EXPECT_EQ(next_bus_state(BusState::ErrorPassive, decode_can_error(CAN_ERR_CNT, data(0, 127, 127))),
+            BusState::ErrorActive);
   const CanErrorInfo e = decode_can_error(CAN_ERR_CNT | CAN_ERR_PROT | CAN_ERR_ACK | CAN_ERR_LOSTARB, data(0, 5, 6));
   EXPECT_TRUE(e.has_counters);
   EXPECT_EQ(e.tx_errors, 5);
@@ -53,7 +56,8 @@ TEST(SocketCanErrorDecoder, Counters) {
 }
 
 TEST(SocketCanErrorDecoder, OtherClassesLeaveTheStateAlone) {
-  for (std::uint32_t id : {CAN_ERR_TX_TIMEOUT, CAN_ERR_LOSTARB, CAN_ERR_PROT, CAN_ERR_TRX, CAN_ERR_ACK, CAN_ERR_BUSERROR}) {
+  for (std::uint32_t id :
+       {CAN_ERR_TX_TIMEOUT, CAN_ERR_LOSTARB, CAN_ERR_PROT, CAN_ERR_TRX, CAN_ERR_ACK, CAN_ERR_BUSERROR}) {
     for (BusState s : {BusState::ErrorActive, BusState::ErrorPassive, BusState::BusOff})
       EXPECT_EQ(next_bus_state(s, decode_can_error(id, data())), s) << std::hex << id;
   }

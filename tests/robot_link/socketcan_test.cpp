@@ -29,16 +29,18 @@ std::string vcan() {
 // Empty when vcan is usable, else why not.
 std::string vcan_unavailable() {
   const int s = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
-  if (s < 0) return "vcan unavailable here: no CAN support in this kernel (socket(PF_CAN): " + std::string(std::strerror(errno)) + ")";
+  if (s < 0)
+    return "vcan unavailable here: no CAN support in this kernel (socket(PF_CAN): " +
+           std::string(std::strerror(errno)) + ")";
   ::close(s);
   if (if_nametoindex(vcan().c_str()) == 0) return "vcan unavailable here: no interface " + vcan();
   return {};
 }
 
-#define REQUIRE_VCAN()                                                                          \
-  do {                                                                                          \
-    const std::string why = vcan_unavailable();                                                 \
-    if (!why.empty()) GTEST_SKIP() << why << " (the qemu harness runs this test in a guest)";  \
+#define REQUIRE_VCAN()                                                                        \
+  do {                                                                                        \
+    const std::string why = vcan_unavailable();                                               \
+    if (!why.empty()) GTEST_SKIP() << why << " (the qemu harness runs this test in a guest)"; \
   } while (0)
 
 SocketCanOptions options() {
@@ -62,8 +64,10 @@ bool set_up(const std::string& name, bool up) {
   std::strncpy(ifr.ifr_name, name.c_str(), IFNAMSIZ - 1);
   bool ok = ioctl(s, SIOCGIFFLAGS, &ifr) == 0;
   if (ok) {
-    if (up) ifr.ifr_flags = static_cast<short>(ifr.ifr_flags | IFF_UP);
-    else ifr.ifr_flags = static_cast<short>(ifr.ifr_flags & ~IFF_UP);
+    if (up)
+      ifr.ifr_flags = static_cast<short>(ifr.ifr_flags | IFF_UP);
+    else
+      ifr.ifr_flags = static_cast<short>(ifr.ifr_flags & ~IFF_UP);
     ok = ioctl(s, SIOCSIFFLAGS, &ifr) == 0;
   }
   ::close(s);
@@ -196,7 +200,10 @@ TEST(SocketCan, FloodKeepsOrderThroughTheTxRing) {
     std::memcpy(f.data.data(), &sent, 4);
     const SendResult r = a.send(f);
     ASSERT_NE(r, SendResult::Error);
-    if (r == SendResult::Sent) ++sent; else ++no_room;
+    if (r == SendResult::Sent)
+      ++sent;
+    else
+      ++no_room;
     CanFrame g;
     while (b.receive(g)) {
       std::uint32_t v = 0;

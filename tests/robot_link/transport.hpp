@@ -32,7 +32,8 @@ inline Transport open_transport(int argc, char** argv, const hal::Clock& clock) 
       o.interface = argv[i + 1];
       t.can = std::make_unique<hal::SocketCanBus>(o, clock);
       if (auto r = t.can->open(); !r) {
-        t.error = std::string("cannot open ") + o.interface + ": " + r.error().what + ": " + std::strerror(r.error().err);
+        t.error =
+            std::string("cannot open ") + o.interface + ": " + r.error().what + ": " + std::strerror(r.error().err);
         return t;
       }
       t.bus = t.can.get();

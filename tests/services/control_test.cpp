@@ -45,8 +45,10 @@ class FakeCycle {
           std::lock_guard<std::mutex> lk(mu_);
           seen_.push_back(r.command);
         }
-        if (r.command == ControlCommand::Clear) s_.reply(r.id, false, "not aborted: nothing to clear");
-        else s_.reply(r.id, true, control_command_name(r.command));
+        if (r.command == ControlCommand::Clear)
+          s_.reply(r.id, false, "not aborted: nothing to clear");
+        else
+          s_.reply(r.id, true, control_command_name(r.command));
       }
       std::this_thread::sleep_for(1ms);  // the cycle's period
     }
@@ -92,7 +94,7 @@ TEST(ControlServer, SocketIsOwnerAndGroupOnly) {
   ControlServer s(path);
   std::string err;
   ASSERT_TRUE(s.start(&err)) << err;
-  struct stat st{};
+  struct stat st {};
   ASSERT_EQ(::lstat(path.c_str(), &st), 0);
   EXPECT_TRUE(S_ISSOCK(st.st_mode));
   EXPECT_EQ(st.st_mode & 0777, 0660U);
@@ -111,8 +113,7 @@ TEST(ControlServer, CommandsRoundTripWithTheCyclesVerdict) {
   EXPECT_EQ(ask(path, "  hOLD \r"), "ok Hold") << "case-insensitive, blanks ignored";
   EXPECT_EQ(ask(path, "unsuspend"), "ok Unsuspend");
   EXPECT_EQ(ask(path, "Clear"), "refused not aborted: nothing to clear");
-  for (const char* c : {"Reset", "Stop", "Unhold", "Suspend", "Abort"})
-    EXPECT_EQ(ask(path, c), std::string("ok ") + c);
+  for (const char* c : {"Reset", "Stop", "Unhold", "Suspend", "Abort"}) EXPECT_EQ(ask(path, c), std::string("ok ") + c);
   const auto seen = cycle.seen();
   ASSERT_EQ(seen.size(), 9U);
   EXPECT_EQ(seen[0], ControlCommand::Start);

@@ -96,9 +96,9 @@ TEST(JournalRecovery, RestartKeepsTheCarcassUntilItsEnd) {
   TempDir d;
   std::vector<JournalRecord> v;
   cycle(v, 5, false);
-  v.push_back(r(RecordType::Startup, 0, kNone, kStopped));          // restart after the crash
-  v.push_back(r(RecordType::StateChange, 0, kNone, kAborted));       // the controller's own records,
-  v.push_back(r(RecordType::CarcassEnd, 4, kNone, kAborted));        // an end of another carcass
+  v.push_back(r(RecordType::Startup, 0, kNone, kStopped));      // restart after the crash
+  v.push_back(r(RecordType::StateChange, 0, kNone, kAborted));  // the controller's own records,
+  v.push_back(r(RecordType::CarcassEnd, 4, kNone, kAborted));   // an end of another carcass
   auto rec = read_journal(write(d, v));
   ASSERT_TRUE(rec.has_value());
   EXPECT_TRUE(rec->carcass_in_cell) << "a restart or a stray end does not take the carcass out";
@@ -118,7 +118,7 @@ TEST(JournalRecovery, TornLastRecordFallsBackToThePreviousPhase) {
   TempDir d;
   std::vector<JournalRecord> v;
   cycle(v, 8, false);
-  v.pop_back();                                       // ... Phase(cut) is the last whole record
+  v.pop_back();                                                // ... Phase(cut) is the last whole record
   v.push_back(r(RecordType::CarcassEnd, 8, kUnclamp, kIdle));  // the end, torn by the crash
   const std::string p = write(d, v);
   std::ifstream in(p, std::ios::binary);
@@ -139,8 +139,7 @@ TEST(JournalRecovery, UnreadableJournalIsAnError) {
   const std::string p = file + "/under-a-file";  // ENOTDIR: exists-or-not is unknown, so an error
   auto rec = read_journal(p);
   ASSERT_FALSE(rec.has_value());
-  EXPECT_NE(rec.error().what.find(p + ": cannot open the journal"), std::string::npos)
-      << rec.error().what;
+  EXPECT_NE(rec.error().what.find(p + ": cannot open the journal"), std::string::npos) << rec.error().what;
 }
 
 // A real process killed (SIGKILL) while it journals: whatever reached the file
@@ -164,7 +163,7 @@ TEST(JournalRecovery, ProcessKilledWhileJournalingLeavesAReadablePrefix) {
     }
     ::_exit(0);
   }
-  struct stat st{};
+  struct stat st {};
   for (int i = 0; i < 10000; ++i) {  // at most ~10 s
     if (::stat(p.c_str(), &st) == 0 && st.st_size > 200 * 1024) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));

@@ -42,8 +42,8 @@ JournalRecord rec(RecordType t, std::uint32_t carcass, std::uint8_t phase, std::
 
 bool same(const JournalRecord& x, const JournalRecord& y) {
   return x.type == y.type && x.state == y.state && x.phase == y.phase && x.code == y.code &&
-         x.carcass_id == y.carcass_id && x.wall_ns == y.wall_ns && x.mono_ns == y.mono_ns && x.a == y.a &&
-         x.b == y.b && std::strcmp(x.text, y.text) == 0;
+         x.carcass_id == y.carcass_id && x.wall_ns == y.wall_ns && x.mono_ns == y.mono_ns && x.a == y.a && x.b == y.b &&
+         std::strcmp(x.text, y.text) == 0;
 }
 
 std::string slurp(const std::string& p) {
@@ -170,7 +170,7 @@ TEST(Journal, RoundTripKeepsEveryField) {
 
   const std::string text = slurp(p);
   EXPECT_NE(text.find(" carcass=17 type=phase state=4:Execute phase=3:scan "), std::string::npos) << text;
-  struct stat st{};
+  struct stat st {};
   ASSERT_EQ(::stat(p.c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0640U);
 

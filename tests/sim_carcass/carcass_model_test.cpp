@@ -120,8 +120,12 @@ TEST(CarcassModel, Cut7CrossesTwoHindLegs) {
         const Vec3 local(x, y, z7 - m.truth().z_neck);
         const Vec3 p = m.frame().apply(local);
         const bool in = m.contains(p);
-        if (std::abs(y) < 8) { EXPECT_FALSE(in) << "legs joined at y " << y; }
-        if (in) { (y < 0 ? inside_low : inside_high)++; }
+        if (std::abs(y) < 8) {
+          EXPECT_FALSE(in) << "legs joined at y " << y;
+        }
+        if (in) {
+          (y < 0 ? inside_low : inside_high)++;
+        }
       }
     }
     EXPECT_GT(inside_low, 100);
@@ -137,7 +141,10 @@ TEST(CarcassModel, BodyWidthAtCut4IsTheSectionsExtent) {
     double lo = 1e30, hi = -1e30;
     for (double x = m.frame().t.x() - 300; x <= m.frame().t.x() + 300; x += 1)
       for (double y = -350; y <= 350; y += 0.5)
-        if (m.contains(Vec3(x, y, z4))) { lo = std::min(lo, y); hi = std::max(hi, y); }
+        if (m.contains(Vec3(x, y, z4))) {
+          lo = std::min(lo, y);
+          hi = std::max(hi, y);
+        }
     EXPECT_NEAR(hi - lo, t.body_width_cut4, 1.5) << "seed " << s;
   }
 }

@@ -52,7 +52,10 @@ TEST(RoundCone, RayHitsLieOnTheSurfaceAndCutFaceIsFlat) {
     EXPECT_NEAR(rc.signed_distance(p), 0.0, 2e-4);
     EXPECT_LE(p.z(), 310.0 + 1e-3);
     EXPECT_LT(n.dot(d), 0.0);  // entering: the normal faces the ray
-    if (p.z() > 309.99) { ++top; EXPECT_NEAR(n.z(), 1.0, 1e-3); }
+    if (p.z() > 309.99) {
+      ++top;
+      EXPECT_NEAR(n.z(), 1.0, 1e-3);
+    }
     // Nothing of the solid before the hit along the ray.
     for (double s = 0.05; s < 1.0; s += 0.05) EXPECT_GT(rc.signed_distance(o + s * t * d), 0.0);
   }
@@ -114,7 +117,10 @@ TEST(Loft, RayHitsLieOnTheSurface) {
     const Vec3 p = o + t * d;
     EXPECT_NEAR(L.signed_distance(p), 0.0, 0.01) << p.transpose();
     EXPECT_LT(n.dot(d), 1e-9);
-    if (p.z() < 1e-3) { ++bottom; EXPECT_NEAR(n.z(), -1.0, 1e-9); }
+    if (p.z() < 1e-3) {
+      ++bottom;
+      EXPECT_NEAR(n.z(), -1.0, 1e-9);
+    }
     for (double s = 0.02; s < 1.0; s += 0.02) EXPECT_GT(L.bound(o + s * t * d), 0.0);
   }
   EXPECT_GT(hits, 1000);

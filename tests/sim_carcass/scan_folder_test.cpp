@@ -45,9 +45,18 @@ std::vector<cloud::Point> read_ply(const fs::path& p) {
     std::istringstream ls(line);
     std::string w;
     ls >> w;
-    if (w == "format") ls >> format;
-    else if (w == "element") { std::string e; ls >> e >> n; EXPECT_EQ(e, "vertex"); }
-    else if (w == "property") { std::string t, name; ls >> t >> name; EXPECT_EQ(t, "float"); props.push_back(name); }
+    if (w == "format")
+      ls >> format;
+    else if (w == "element") {
+      std::string e;
+      ls >> e >> n;
+      EXPECT_EQ(e, "vertex");
+    } else if (w == "property") {
+      std::string t, name;
+      ls >> t >> name;
+      EXPECT_EQ(t, "float");
+      props.push_back(name);
+    }
   }
   EXPECT_EQ(props, (std::vector<std::string>{"x", "y", "z"}));
   std::vector<cloud::Point> pts(n);
@@ -128,7 +137,10 @@ TEST(ScanFolder, ReplacesAnOldFolderAndLeavesNoTemporaries) {
   EXPECT_FALSE(fs::exists(dir / "stale.txt"));
   expect_same(w.set, dir, ScanFileFormat::PlyBinary);
   std::size_t entries = 0;
-  for (const auto& e : fs::directory_iterator(root)) { ++entries; EXPECT_EQ(e.path().filename(), "scans"); }
+  for (const auto& e : fs::directory_iterator(root)) {
+    ++entries;
+    EXPECT_EQ(e.path().filename(), "scans");
+  }
   EXPECT_EQ(entries, 1u);
   fs::remove_all(root);
 }
@@ -145,7 +157,10 @@ TEST(ScanFolder, FailureLeavesTheOldFolderAndNamesThePath) {
   EXPECT_NE(r.error().find("no/such/dir/x.ply"), std::string::npos) << r.error();
   expect_same(w.set, dir, ScanFileFormat::PlyBinary);  // the old folder is intact
   std::size_t entries = 0;
-  for (const auto& e : fs::directory_iterator(root)) { (void)e; ++entries; }
+  for (const auto& e : fs::directory_iterator(root)) {
+    (void)e;
+    ++entries;
+  }
   EXPECT_EQ(entries, 1u);
   // an unwritable place
   auto r2 = write_scan_folder("/proc/ovicut_no/scans", w.set, ScanFileFormat::PlyBinary);

@@ -39,9 +39,16 @@ TEST(ScanPoseDesign, TwentyFiveReachablePosesLookingAtTheBack) {
     EXPECT_LT(axis.x(), -std::cos(deg2rad(50)));  // toward -x of {O2}: the carcass's back
     // ~640 mm from the nominal back (100 mm off the centre line)
     EXPECT_NEAR(std::hypot(S.t.x() - 1400, S.t.y()) - 100, cfg.scanner.working_distance_mm, 5.0);
-    if (p.index == 1) { EXPECT_LT(S.t.z(), prev_z + 1e-9); prev_z = S.t.z(); }  // areas top to bottom
-    if (p.index == 1) { EXPECT_LT(S.t.y(), -300); }  // index 1 at low y
-    if (p.index == 5) { EXPECT_GT(S.t.y(), 300); }
+    if (p.index == 1) {
+      EXPECT_LT(S.t.z(), prev_z + 1e-9);
+      prev_z = S.t.z();
+    }  // areas top to bottom
+    if (p.index == 1) {
+      EXPECT_LT(S.t.y(), -300);
+    }  // index 1 at low y
+    if (p.index == 5) {
+      EXPECT_GT(S.t.y(), 300);
+    }
   }
 }
 

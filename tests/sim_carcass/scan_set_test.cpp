@@ -44,13 +44,18 @@ TEST(ScanSet, MergedScansLieOnTheCarcassAndCoverBackAndFlanks) {
     Occupancy occ;
     std::size_t total = 0, on = 0;
     for (std::size_t i = 0; i < 25; ++i) {
-      if (i >= 10) { EXPECT_GT(set.clouds[i].size(), 1000u) << set.names[i]; }  // areas 1-2 may be above a short carcass
+      if (i >= 10) {
+        EXPECT_GT(set.clouds[i].size(), 1000u) << set.names[i];
+      }  // areas 1-2 may be above a short carcass
       EXPECT_LE(set.clouds[i].size(), static_cast<std::size_t>(cfg.capacity.max_points_per_scan));
       const Pose T = scanner_in_O2(cfg.sim, set.flange[i]);
       for (std::size_t k = 0; k < set.clouds[i].size(); ++k) {
         const Vec3 p = T.apply(set.clouds[i][k].cast<double>());
         occ.add(p);
-        if (k % 17 == 0) { ++total; if (m.distance_to_surface(p) < 1.0) ++on; }
+        if (k % 17 == 0) {
+          ++total;
+          if (m.distance_to_surface(p) < 1.0) ++on;
+        }
       }
     }
     EXPECT_GT(static_cast<double>(on) / static_cast<double>(total), 0.99);
@@ -69,7 +74,10 @@ TEST(ScanSet, MergedScansLieOnTheCarcassAndCoverBackAndFlanks) {
         if (dir.x() < std::cos(deg2rad(130))) continue;
         const Vec3 c = m.frame().apply(Vec3(0, 0, z));
         double lo = 0, hi = 400;
-        for (int it = 0; it < 40; ++it) { const double mid = 0.5 * (lo + hi); (m.contains(c + mid * dir) ? lo : hi) = mid; }
+        for (int it = 0; it < 40; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (m.contains(c + mid * dir) ? lo : hi) = mid;
+        }
         const Vec3 q = c + lo * dir;
         // skip spots hidden under a limb (inside another part, or a limb in front)
         if (m.distance_to_surface(q) > 0.5) continue;
@@ -158,8 +166,11 @@ TEST(ScanSet, ReportedFlangeIsWhereTheArmStands) {
     // the cloud, merged with the reported pose, still lies on the carcass
     const Pose T = scanner_in_O2(cfg.sim, set.flange[i]);
     std::size_t on = 0, n = 0;
-    for (std::size_t k = 0; k < set.clouds[i].size(); k += 50, ++n) on += m.distance_to_surface(T.apply(set.clouds[i][k].cast<double>())) < 1.0;
-    if (n > 0) { EXPECT_GT(static_cast<double>(on) / static_cast<double>(n), 0.97); }
+    for (std::size_t k = 0; k < set.clouds[i].size(); k += 50, ++n)
+      on += m.distance_to_surface(T.apply(set.clouds[i][k].cast<double>())) < 1.0;
+    if (n > 0) {
+      EXPECT_GT(static_cast<double>(on) / static_cast<double>(n), 0.97);
+    }
   }
   EXPECT_GT(moved, 0.0);
 }

@@ -29,7 +29,9 @@ TEST(ScannerModel, PointsLieOnTheSurfaceWithinTheNoiseExceptStrays) {
     auto r = sc.render(f.carcass, f.pose(i), 9, f.out);
     ASSERT_TRUE(r) << r.error();
     EXPECT_EQ(*r, f.out.size());
-    if (i > 4) { EXPECT_GT(f.out.size(), 5000u) << "scan " << i; }  // the top area may be above a short carcass
+    if (i > 4) {
+      EXPECT_GT(f.out.size(), 5000u) << "scan " << i;
+    }  // the top area may be above a short carcass
     const Pose T = f.pose(i);
     for (const auto& p : f.out.points()) {
       const Vec3 q = T.apply(p.cast<double>());

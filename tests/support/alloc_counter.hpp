@@ -26,7 +26,10 @@ struct AllocCounter {
 // RAII: counts allocations in its scope.
 class AllocScope {
  public:
-  AllocScope() { AllocCounter::reset(); AllocCounter::arm(); }
+  AllocScope() {
+    AllocCounter::reset();
+    AllocCounter::arm();
+  }
   ~AllocScope() { AllocCounter::disarm(); }
   AllocScope(const AllocScope&) = delete;
   AllocScope& operator=(const AllocScope&) = delete;

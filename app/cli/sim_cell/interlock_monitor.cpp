@@ -47,7 +47,8 @@ void InterlockMonitor::step(hal::Nanos now, const PlantView& v) {
   if (!v.calibration) {
     // I2: the cutting robot leaves its safe zone.
     if (last_.cut_safe && !cut_safe && !(closed && pressure && supply && scan_safe && !scan_moving)) {
-      breach(now, "I2", "cutting robot left its safe zone without both clamps closed at pressure and the scanner parked");
+      breach(now, "I2",
+             "cutting robot left its safe zone without both clamps closed at pressure and the scanner parked");
     }
     // I3
     if (last_.scan_safe && !scan_safe && !(cut_safe && !cut_moving)) {
@@ -66,8 +67,8 @@ void InterlockMonitor::step(hal::Nanos now, const PlantView& v) {
   if (((open1 && !last_.open1) || (open2 && !last_.open2)) && !cut_safe) {
     breach(now, "I4", "clamp opened with the cutting robot out of its safe zone");
   }
-  last_ = Last{true, scan_safe, cut_safe, scan_moving, cut_moving, cutter, open1, open2, estop_ok, guard_ok,
-               last_.safety_changed};
+  last_ = Last{true,  scan_safe, cut_safe, scan_moving, cut_moving,          cutter,
+               open1, open2,     estop_ok, guard_ok,    last_.safety_changed};
 }
 
 }  // namespace ovicut::cli

@@ -36,9 +36,10 @@ class ReportObserver final : public app::CellObserver {
   void on_plan(std::uint32_t carcass, const app::PlanSummary& s, bool ok, const char* error) override {
     if (!progress_) return;
     if (ok) {
-      std::fprintf(stderr, "            carcass %u: plan: z_neck %.1f, z_foreleg %.1f, z_hindleg %.1f mm, %llu points, %.0f ms\n",
-                   carcass, s.z_neck, s.z_foreleg, s.z_hindleg, static_cast<unsigned long long>(s.points_used),
-                   s.plan_time_ms);
+      std::fprintf(
+          stderr,
+          "            carcass %u: plan: z_neck %.1f, z_foreleg %.1f, z_hindleg %.1f mm, %llu points, %.0f ms\n",
+          carcass, s.z_neck, s.z_foreleg, s.z_hindleg, static_cast<unsigned long long>(s.points_used), s.plan_time_ms);
     } else {
       std::fprintf(stderr, "            carcass %u: plan refused: %s\n", carcass, error);
     }

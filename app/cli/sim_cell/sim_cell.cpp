@@ -47,6 +47,7 @@ struct SimCell::Impl {
   std::optional<sim::CarcassModel> carcass;
   std::uint32_t presented = 0;
   hal::Nanos absent_since = -1;
+  bool hook_empty = false;  // the last carcass has left
   std::vector<bool> injected;
   hal::Nanos t0 = 0;
   hal::Nanos period = 0;
@@ -163,7 +164,8 @@ struct SimCell::Impl {
                      recovered->carcass_id, app::to_string(static_cast<app::Phase>(recovered->last_phase)));
       }
       cell->recover_unknown_carcass(recovered->carcass_id);
-    } else if (recovered && recovered->last_carcass_id > 0 && cfg.carcass_id.source == config::CarcassIdSource::Counter) {
+    } else if (recovered && recovered->last_carcass_id > 0 &&
+               cfg.carcass_id.source == config::CarcassIdSource::Counter) {
       recover_next_id = recovered->last_carcass_id + 1;
       cell->set_next_carcass_id(recover_next_id);
     }
@@ -176,7 +178,11 @@ struct SimCell::Impl {
     const std::uint64_t seed = (opt.seed != 0 ? opt.seed : cfg.sim.seed) * 1000003u + presented;
     carcass.emplace(sim::CarcassModel::random(seed));
     scanner->set_carcass(&*carcass);
-    if (local_model || server) with_model([&](sim::ValveTerminalModel& m) { m.set_carcass_present(true); return 0; });
+    if (local_model || server)
+      with_model([&](sim::ValveTerminalModel& m) {
+        m.set_carcass_present(true);
+        return 0;
+      });
   }
 
   void apply_fault(const std::string& name) {
@@ -205,7 +211,11 @@ struct SimCell::Impl {
   }
 
   void step_devices(hal::Nanos now) {
-    if (local_model || server) with_model([&](sim::ValveTerminalModel& m) { m.step(now); return 0; });
+    if (local_model || server)
+      with_model([&](sim::ValveTerminalModel& m) {
+        m.step(now);
+        return 0;
+      });
     can.step(now);
     scan_robot->step(now);
     cut_robot->step(now);
@@ -220,12 +230,18 @@ struct SimCell::Impl {
   void present_carcasses(hal::Nanos now) {
     if (opt.valve_terminal == SimValveTerminal::External) return;
     // The carcass moves on once its clamps are open; the next hangs 2 s later.
+    // The last one leaves too, and then the hook stays empty.
     const bool ended = report.results.size() >= presented;
-    if (ended && presented < opt.carcasses + 0u) {
+    if (ended && !hook_empty) {
       if (absent_since < 0) {
         absent_since = now;
-        with_model([&](sim::ValveTerminalModel& m) { m.set_carcass_present(false); return 0; });
+        with_model([&](sim::ValveTerminalModel& m) {
+          m.set_carcass_present(false);
+          return 0;
+        });
         scanner->set_carcass(nullptr);
+      } else if (presented >= opt.carcasses) {
+        hook_empty = true;
       } else if (now - absent_since > hal::ms_to_ns(2000)) {
         absent_since = -1;
         present_next();
@@ -254,7 +270,7 @@ SimRunResult SimCell::run() {
   const auto wall0 = std::chrono::steady_clock::now();
   const hal::Nanos limit = static_cast<hal::Nanos>(s.opt.max_sim_s_per_carcass * 1e9) *
                            static_cast<hal::Nanos>(std::max<std::uint32_t>(1, s.opt.carcasses));
-  bool started = false;
+  bool started = false, stop_sent = false;
   std::uint32_t fault_carcass_seen = 0;
   if (measure_steps) res.step_compute_us.reserve(static_cast<std::size_t>(limit / s.period) + 1);
   for (std::uint64_t n = 0;; ++n) {
@@ -282,15 +298,16 @@ SimRunResult SimCell::run() {
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_step).count());
     }
     PlantView v;
-    if (s.server || s.local_model) s.with_model([&](sim::ValveTerminalModel& m) {
-      v.vt = &m;
-      v.scan = s.scan_robot.get();
-      v.cut = s.cut_robot.get();
-      v.min_clamp_kpa = s.cfg.valve_terminal.min_clamp_pressure_kpa;
-      v.min_supply_kpa = s.cfg.valve_terminal.min_supply_pressure_kpa;
-      s.monitor.step(now, v);
-      return 0;
-    });
+    if (s.server || s.local_model)
+      s.with_model([&](sim::ValveTerminalModel& m) {
+        v.vt = &m;
+        v.scan = s.scan_robot.get();
+        v.cut = s.cut_robot.get();
+        v.min_clamp_kpa = s.cfg.valve_terminal.min_clamp_pressure_kpa;
+        v.min_supply_kpa = s.cfg.valve_terminal.min_supply_pressure_kpa;
+        s.monitor.step(now, v);
+        return 0;
+      });
     if (s.opt.on_step) s.opt.on_step(*this);
     s.present_carcasses(now);
     // The operator: reset and start once; nobody answers a Hold.
@@ -302,6 +319,12 @@ SimRunResult SimCell::run() {
         (void)s.cell->command(app::Command::Start);
         started = s.cell->state() != app::State::Idle;
       }
+    } else if (!stop_sent && s.report.results.size() >= s.opt.carcasses &&
+               (st == app::State::Suspended ||
+                (st == app::State::Execute && s.cell->phase() == app::Phase::WaitCarcass))) {
+      // Every carcass has left the cell: the operator stops the line.
+      (void)s.cell->command(app::Command::Stop);
+      stop_sent = true;
     } else if (st == app::State::Held || st == app::State::Aborted || st == app::State::Stopped ||
                st == app::State::Complete) {
       if (st != app::State::Complete) s.cell->abandon_carcass(now);

@@ -24,9 +24,9 @@ namespace ovicut::cli {
 enum class SimValveTerminal { Tcp, InProcess, External };
 
 struct SimFault {
-  std::string name;           // a simulator fault (sim_faults.hpp)
+  std::string name;                     // a simulator fault (sim_faults.hpp)
   app::Phase phase = app::Phase::None;  // injected when the cycle first enters it (None: at start)
-  std::uint32_t carcass = 1;  // on this carcass (1-based)
+  std::uint32_t carcass = 1;            // on this carcass (1-based)
 };
 
 struct SimRunOptions {
@@ -36,11 +36,11 @@ struct SimRunOptions {
   std::string external_host;  // External
   int external_port = 502;
   bool realtime = false;
-  std::string out_dir;  // plan files, calib.json, journal; "" for none (tests)
-  std::string journal;  // journal path; "" for none
+  std::string out_dir;   // plan files, calib.json, journal; "" for none (tests)
+  std::string journal;   // journal path; "" for none
   bool progress = true;  // one line per phase on stderr
   double max_sim_s_per_carcass = 900;
-  std::uint64_t seed = 0;  // 0: cfg.sim.seed
+  std::uint64_t seed = 0;             // 0: cfg.sim.seed
   bool recover_from_journal = false;  // read the journal at start (crash recovery)
   // Called after every step (tests: monitors, fault injection, kill points).
   std::function<void(class SimCell&)> on_step;

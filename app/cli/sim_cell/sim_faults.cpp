@@ -30,7 +30,8 @@ bool is_sim_fault(const std::string& name) {
 app::Phase default_fault_phase(const std::string& n) {
   using app::Phase;
   if (n == "clamp_stuck" || n == "limit_switch_stuck" || n == "calibration_expired") return Phase::None;
-  if (n == "both_switches_on" || n == "supply_loss" || n == "slow_responses" || n == "scan_failed") return Phase::ScanMove;
+  if (n == "both_switches_on" || n == "supply_loss" || n == "slow_responses" || n == "scan_failed")
+    return Phase::ScanMove;
   if (n == "carcass_absent" || n == "guard_open") return Phase::ScanSettle;
   if (n == "plan_rejected") return Phase::ScanPark;
   if (n.rfind("scan_robot.", 0) == 0) return Phase::ScanMove;

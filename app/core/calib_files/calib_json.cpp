@@ -67,8 +67,7 @@ calib::PoseStd std_from(const json& j, const std::string& key) {
     if (!j.contains(part)) continue;
     const json& a = j.at(part);
     if (!a.is_array() || a.size() != 3) throw KeyError{k, "expected 3 numbers"};
-    for (std::size_t i = 0; i < 3; ++i)
-      (part[0] == 'r' ? s.rot_deg : s.trans_mm)(static_cast<int>(i)) = num(a[i], k);
+    for (std::size_t i = 0; i < 3; ++i) (part[0] == 'r' ? s.rot_deg : s.trans_mm)(static_cast<int>(i)) = num(a[i], k);
   }
   return s;
 }
@@ -110,8 +109,8 @@ std::string format_iso8601_utc(std::chrono::system_clock::time_point t) {
 std::optional<std::chrono::system_clock::time_point> parse_iso8601_utc(const std::string& s) {
   std::tm tm{};
   int consumed = 0;
-  if (std::sscanf(s.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d%n", &tm.tm_year, &tm.tm_mon, &tm.tm_mday, &tm.tm_hour,
-                  &tm.tm_min, &tm.tm_sec, &consumed) != 6)
+  if (std::sscanf(s.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d%n", &tm.tm_year, &tm.tm_mon, &tm.tm_mday, &tm.tm_hour, &tm.tm_min,
+                  &tm.tm_sec, &consumed) != 6)
     return std::nullopt;
   std::size_t pos = static_cast<std::size_t>(consumed);
   if (pos < s.size() && s[pos] == '.') {
@@ -165,7 +164,8 @@ Expected<CalibFile, std::string> parse_calib_json(const std::string& text, const
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     const std::size_t upto = std::min<std::size_t>(e.byte, text.size());
-    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto ? upto - 1 : 0), '\n');
+    const auto line =
+        1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto ? upto - 1 : 0), '\n');
     return unexpected(name + ":" + std::to_string(line) + ": not valid JSON (" + e.what() + ")");
   }
   if (!j.is_object()) return unexpected(name + ":1: expected a JSON object");
@@ -202,7 +202,8 @@ Expected<CalibFile, std::string> parse_calib_json(const std::string& text, const
       if (s.contains("Y")) c.std_Y = std_from(s.at("Y"), "std.Y");
       if (s.contains("Z")) c.std_Z = std_from(s.at("Z"), "std.Z");
     }
-    if (j.contains("solve_time_us")) c.solve_time_us = static_cast<std::int64_t>(num(j.at("solve_time_us"), "solve_time_us"));
+    if (j.contains("solve_time_us"))
+      c.solve_time_us = static_cast<std::int64_t>(num(j.at("solve_time_us"), "solve_time_us"));
     if (j.contains("date")) {
       if (!j.at("date").is_string()) throw KeyError{"date", "expected an ISO-8601 UTC string"};
       c.date = j.at("date").get<std::string>();

@@ -15,10 +15,14 @@ std::string f(const char* fmt, double a) {
 std::string xml_escape(const std::string& s) {
   std::string o;
   for (char ch : s) {
-    if (ch == '<') o += "&lt;";
-    else if (ch == '>') o += "&gt;";
-    else if (ch == '&') o += "&amp;";
-    else o += ch;
+    if (ch == '<')
+      o += "&lt;";
+    else if (ch == '>')
+      o += "&gt;";
+    else if (ch == '&')
+      o += "&amp;";
+    else
+      o += ch;
   }
   return o;
 }
@@ -29,7 +33,9 @@ std::string residual_svg(const CalibFile& c, const std::string& title) {
   const std::size_t n = std::max<std::size_t>(c.residuals.size(), 1);
   const double W = 900, ph = 220, left = 70, right = 20, top = 50;
   const double bw = (W - left - right) / static_cast<double>(n);
-  std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"900\" height=\"560\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  std::string s =
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"900\" height=\"560\" font-family=\"sans-serif\" "
+      "font-size=\"12\">\n";
   s += "<rect width=\"900\" height=\"560\" fill=\"white\"/>\n";
   s += "<text x=\"450\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" + xml_escape(title) + "</text>\n";
   for (int panel = 0; panel < 2; ++panel) {
@@ -45,7 +51,8 @@ std::string residual_svg(const CalibFile& c, const std::string& title) {
          "\" y2=\"" + f("%.1f", y0 + ph) + "\" stroke=\"black\"/>\n";
     for (int k = 0; k <= 4; ++k) {
       const double v = vmax * k / 4.0, y = y0 + ph - ph * k / 4.0;
-      s += "<text x=\"" + f("%.1f", left - 6) + "\" y=\"" + f("%.1f", y + 4) + "\" text-anchor=\"end\">" + f("%.3g", v) + "</text>\n";
+      s += "<text x=\"" + f("%.1f", left - 6) + "\" y=\"" + f("%.1f", y + 4) + "\" text-anchor=\"end\">" +
+           f("%.3g", v) + "</text>\n";
     }
     for (std::size_t i = 0; i < c.residuals.size(); ++i) {
       const auto& r = c.residuals[i];
@@ -63,8 +70,8 @@ std::string residual_svg(const CalibFile& c, const std::string& title) {
     const double yr = y0 + ph - ph * rms / vmax;
     s += "<line x1=\"" + f("%.1f", left) + "\" y1=\"" + f("%.2f", yr) + "\" x2=\"" + f("%.1f", W - right) + "\" y2=\"" +
          f("%.2f", yr) + "\" stroke=\"gray\" stroke-dasharray=\"4 3\"/>\n";
-    s += "<text x=\"" + f("%.1f", W - right) + "\" y=\"" + f("%.2f", yr - 3) + "\" text-anchor=\"end\" fill=\"gray\">rms " +
-         f("%.3g", rms) + "</text>\n";
+    s += "<text x=\"" + f("%.1f", W - right) + "\" y=\"" + f("%.2f", yr - 3) +
+         "\" text-anchor=\"end\" fill=\"gray\">rms " + f("%.3g", rms) + "</text>\n";
   }
   s += "<text x=\"" + f("%.1f", left) + "\" y=\"548\">sample index 0.." + std::to_string(n - 1) +
        "; red: rejected outliers</text>\n</svg>\n";

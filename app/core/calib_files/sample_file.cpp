@@ -50,9 +50,8 @@ std::string to_pose(const double* m, const char* name, Pose& out) {
 
 }  // namespace
 
-Expected<void, std::string> parse_sample_text(const std::string& text, const std::string& name,
-                                              std::size_t min_samples, std::size_t max_samples,
-                                              const std::string& what, calib::SampleSet& out) {
+Expected<void, std::string> parse_sample_text(const std::string& text, const std::string& name, std::size_t min_samples,
+                                              std::size_t max_samples, const std::string& what, calib::SampleSet& out) {
   out.clear();
   const std::size_t cap = std::min(max_samples, calib::kMaxSamples);
   std::istringstream in(text);
@@ -83,7 +82,8 @@ Expected<void, std::string> parse_sample_text(const std::string& text, const std
       if (comma == std::string::npos) break;
       pos = comma + 1;
     }
-    if (count != 48) return err("expected 48 comma-separated numbers (A, B, C row-major), found " + std::to_string(count));
+    if (count != 48)
+      return err("expected 48 comma-separated numbers (A, B, C row-major), found " + std::to_string(count));
     calib::Sample s;
     const char* names[3] = {"A", "B", "C"};
     Pose* poses[3] = {&s.A, &s.B, &s.C};

@@ -25,8 +25,7 @@ Expected<void, std::string> read_sample_file(const std::string& path, std::size_
                                              const std::string& what, calib::SampleSet& out);
 
 // The same on text already in memory; `name` is used as FILE in messages.
-Expected<void, std::string> parse_sample_text(const std::string& text, const std::string& name,
-                                              std::size_t min_samples, std::size_t max_samples,
-                                              const std::string& what, calib::SampleSet& out);
+Expected<void, std::string> parse_sample_text(const std::string& text, const std::string& name, std::size_t min_samples,
+                                              std::size_t max_samples, const std::string& what, calib::SampleSet& out);
 
 }  // namespace ovicut::app

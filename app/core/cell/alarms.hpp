@@ -10,9 +10,24 @@
 namespace ovicut::app {
 
 enum class AlarmCode : std::uint8_t {
-  ClampTimeout, ClampSensorDisagree, PressureLow, SupplyLow, RobotHeartbeatLost, RobotFault,
-  ValveTerminalLost, CutterFault, Estop, GuardOpen, PlanRejected, CalibrationInvalid,
-  ScanFailed, RobotCommandFailed, PathRejected, InterlockRefused, CarcassStateUnknown, CarcassLost,
+  ClampTimeout,
+  ClampSensorDisagree,
+  PressureLow,
+  SupplyLow,
+  RobotHeartbeatLost,
+  RobotFault,
+  ValveTerminalLost,
+  CutterFault,
+  Estop,
+  GuardOpen,
+  PlanRejected,
+  CalibrationInvalid,
+  ScanFailed,
+  RobotCommandFailed,
+  PathRejected,
+  InterlockRefused,
+  CarcassStateUnknown,
+  CarcassLost,
   CalibrationFailed,
 };
 inline constexpr int kAlarmCodeCount = 19;
@@ -27,7 +42,7 @@ enum class Reaction : std::uint8_t {
 };
 
 struct AlarmInfo {
-  const char* code;       // stable, e.g. "PRESSURE_LOW"
+  const char* code;  // stable, e.g. "PRESSURE_LOW"
   Reaction reaction;
   const char* operator_text;
 };
@@ -38,9 +53,9 @@ const char* to_string(Reaction r);
 
 struct Alarm {
   AlarmCode code{};
-  hal::Nanos time = 0;       // monotonic, when raised
+  hal::Nanos time = 0;  // monotonic, when raised
   std::uint32_t carcass_id = 0;
-  std::int32_t detail = 0;   // which clamp (1, 2) or robot (1 scanning, 2 cutting), or a fault code
+  std::int32_t detail = 0;  // which clamp (1, 2) or robot (1 scanning, 2 cutting), or a fault code
 };
 
 // The alarms that are active now (raised and not yet cleared). Raising an

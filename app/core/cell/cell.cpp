@@ -15,8 +15,7 @@ Cell::Cell(const config::CellConfig& cfg, drivers::ValveTerminal& vt, hal::CanBu
       clamps_(cfg.valve_terminal),
       safety_(cfg.safety),
       scan_link_(cfg.scan_link, scan_bus, *this, 4),
-      cut_link_(cfg.cut_link, cut_bus, *this,
-                static_cast<std::size_t>(cfg.capacity.max_waypoints_per_cut) + 64),
+      cut_link_(cfg.cut_link, cut_bus, *this, static_cast<std::size_t>(cfg.capacity.max_waypoints_per_cut) + 64),
       next_id_(static_cast<std::uint32_t>(cfg.carcass_id.first)) {
   const std::size_t n = cfg.scan.poses.size();
   scans_.resize(n);
@@ -138,7 +137,8 @@ void Cell::judge_alarms(hal::Nanos now) {
     return;
   }
   if (safety_.estop_tripped()) raise(AlarmCode::Estop, now, 0, "I1");
-  if (safety_.guard_open() && state_ != State::Stopped && state_ != State::Aborted) raise(AlarmCode::GuardOpen, now, 0, "I1");
+  if (safety_.guard_open() && state_ != State::Stopped && state_ != State::Aborted)
+    raise(AlarmCode::GuardOpen, now, 0, "I1");
   const bool active = state_ != State::Stopped && state_ != State::Aborted && state_ != State::Idle;
   if (!active) return;
   if (scan_link_.heartbeat_lost()) raise(AlarmCode::RobotHeartbeatLost, now, 1, "I6");
@@ -147,12 +147,23 @@ void Cell::judge_alarms(hal::Nanos now) {
   if (cut_link_.status().valid && cut_link_.status().fault) raise(AlarmCode::RobotFault, now, 2);
   for (int k = 0; k < drivers::ClampBank::kClamps; ++k) {
     switch (clamps_.fault(k)) {
-      case drivers::ClampFault::StrokeTimeout: raise(AlarmCode::ClampTimeout, now, k + 1, "I7"); break;
-      case drivers::ClampFault::SensorDisagree: raise(AlarmCode::ClampSensorDisagree, now, k + 1, "I7"); break;
-      case drivers::ClampFault::PressureLow: raise(AlarmCode::PressureLow, now, k + 1, "I7"); break;
-      case drivers::ClampFault::SupplyLow: raise(AlarmCode::SupplyLow, now, k + 1, "I7"); break;
-      case drivers::ClampFault::TerminalLost: raise(AlarmCode::ValveTerminalLost, now, k + 1, "I6"); break;
-      case drivers::ClampFault::None: break;
+      case drivers::ClampFault::StrokeTimeout:
+        raise(AlarmCode::ClampTimeout, now, k + 1, "I7");
+        break;
+      case drivers::ClampFault::SensorDisagree:
+        raise(AlarmCode::ClampSensorDisagree, now, k + 1, "I7");
+        break;
+      case drivers::ClampFault::PressureLow:
+        raise(AlarmCode::PressureLow, now, k + 1, "I7");
+        break;
+      case drivers::ClampFault::SupplyLow:
+        raise(AlarmCode::SupplyLow, now, k + 1, "I7");
+        break;
+      case drivers::ClampFault::TerminalLost:
+        raise(AlarmCode::ValveTerminalLost, now, k + 1, "I6");
+        break;
+      case drivers::ClampFault::None:
+        break;
     }
   }
   if (in_.clamped && !in_.supply_ok) raise(AlarmCode::SupplyLow, now, 0, "I7");

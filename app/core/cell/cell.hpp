@@ -148,7 +148,7 @@ class Cell final : public drivers::CommandGate {
   bool calib_valid_ = false;
   Pose X_, Y_;
   bool in_carcass_ = false;
-  bool command_sent_ = false;   // the current phase's robot command went out
+  bool command_sent_ = false;  // the current phase's robot command went out
   bool clamp_commanded_ = false;
   std::uint32_t next_id_ = 1;
   std::uint32_t carcass_id_ = 0;

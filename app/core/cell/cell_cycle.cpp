@@ -134,8 +134,7 @@ void Cell::step_cycle(hal::Nanos now) {
         } else {
           set_phase(Phase::ScanPark, now);
         }
-      } else if (st == hal::ScanState::Failed ||
-                 now - phase_start_ > hal::ms_to_ns(cfg_.scanner.trigger_timeout_ms)) {
+      } else if (st == hal::ScanState::Failed || now - phase_start_ > hal::ms_to_ns(cfg_.scanner.trigger_timeout_ms)) {
         scanner_.acknowledge();
         raise(AlarmCode::ScanFailed, now, scan_k_);
       }

@@ -50,8 +50,8 @@ bool i8_holds(const R&, const In& in) { return in.fresh_scan; }
 // I9: the cutter only from a cut's approach to its retract, with I2's conditions.
 bool i9_applies(const R& r, const In& in) { return in.mode == Mode::Production && r.kind == RequestKind::CutterOn; }
 bool i9_holds(const R&, const In& in) {
-  return in.mode == Mode::Production && in.in_cut_window && in.clamps_closed && in.clamp_pressure_ok &&
-         in.supply_ok && in.scan_parked && !in.scan_moving && !in.cutter_fault && in.estop_ok && in.guard_ok;
+  return in.mode == Mode::Production && in.in_cut_window && in.clamps_closed && in.clamp_pressure_ok && in.supply_ok &&
+         in.scan_parked && !in.scan_moving && !in.cutter_fault && in.estop_ok && in.guard_ok;
 }
 
 // C1: calibration with no carcass, the cutter off, one robot moving at a time.
@@ -70,16 +70,25 @@ bool c1_holds(const R& r, const In& in) {
 bool i1_applies(const R& r, const In& in) { return is_motion(r, in); }
 
 constexpr InterlockRule kTable[] = {
-    {"I1", "no robot motion command while the E-stop chain or the guard is not healthy, or their state is unknown", i1_applies, i1_holds},
-    {"I2", "the cutting robot moves out of its safe zone only while both clamps read closed, pressure is above its minimum, and the scanning robot reads parked", i2_applies, i2_holds},
-    {"I3", "the scanning robot moves out of its safe zone only while the cutting robot reads parked", i3_applies, i3_holds},
+    {"I1", "no robot motion command while the E-stop chain or the guard is not healthy, or their state is unknown",
+     i1_applies, i1_holds},
+    {"I2",
+     "the cutting robot moves out of its safe zone only while both clamps read closed, pressure is above its minimum, "
+     "and the scanning robot reads parked",
+     i2_applies, i2_holds},
+    {"I3", "the scanning robot moves out of its safe zone only while the cutting robot reads parked", i3_applies,
+     i3_holds},
     {"I4", "a clamp opens only while the cutting robot reads parked", i4_applies, i4_holds},
     {"I5", "the two solenoids of one valve are never energised together", i5_applies, never},
-    {"I6", "heartbeat lost from a robot, or the valve terminal unreachable: no motion, no cutter", i6_applies, i6_holds},
+    {"I6", "heartbeat lost from a robot, or the valve terminal unreachable: no motion, no cutter", i6_applies,
+     i6_holds},
     {"I7", "while clamped: clamp pressure, supply pressure and clamp switches must be right", i7_applies, i7_holds},
-    {"I8", "after an abort, or a restart with a carcass in the cell, a new scan is required before any cut", i8_applies, i8_holds},
-    {"I9", "the cutter runs only from a cut's approach to its retract, with I2's conditions true", i9_applies, i9_holds},
-    {"C1", "calibration: no carcass present, cutter off, and the two robots never move at the same time", c1_applies, c1_holds},
+    {"I8", "after an abort, or a restart with a carcass in the cell, a new scan is required before any cut", i8_applies,
+     i8_holds},
+    {"I9", "the cutter runs only from a cut's approach to its retract, with I2's conditions true", i9_applies,
+     i9_holds},
+    {"C1", "calibration: no carcass present, cutter off, and the two robots never move at the same time", c1_applies,
+     c1_holds},
 };
 constexpr int kTableSize = static_cast<int>(sizeof(kTable) / sizeof(kTable[0]));
 
@@ -98,7 +107,7 @@ const InterlockRule* check(const Request& r, const InterlockInputs& in) {
 }
 
 const InterlockRule* must_stop(const InterlockInputs& in) {
-  if (!in.terminal_ok || !in.scan_link_ok || !in.cut_link_ok) return &kTable[5];  // I6
+  if (!in.terminal_ok || !in.scan_link_ok || !in.cut_link_ok) return &kTable[5];                           // I6
   if (in.clamped && (!in.clamp_pressure_ok || !in.supply_ok || !in.clamp_switches_ok)) return &kTable[6];  // I7
   return nullptr;
 }

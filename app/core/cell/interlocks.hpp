@@ -22,9 +22,9 @@ enum class Robot : std::uint8_t { Scanning = 1, Cutting = 2 };
 // when its input is valid and says so.
 struct InterlockInputs {
   Mode mode = Mode::Production;
-  bool terminal_ok = false;        // valve terminal reachable, inputs fresh
-  bool estop_ok = false;           // E-stop chain healthy (debounced and raw)
-  bool guard_ok = false;           // guard closed, light curtain clear
+  bool terminal_ok = false;  // valve terminal reachable, inputs fresh
+  bool estop_ok = false;     // E-stop chain healthy (debounced and raw)
+  bool guard_ok = false;     // guard closed, light curtain clear
   bool carcass_present = false;
   bool clamps_closed = false;      // both clamps Closed (switches confirmed)
   bool clamps_open = false;        // both clamps Open
@@ -34,20 +34,20 @@ struct InterlockInputs {
   bool clamped = false;            // the cycle is in a clamped phase (scanning or cutting)
   bool scan_link_ok = false;       // heartbeat of the scanning robot present
   bool cut_link_ok = false;
-  bool scan_parked = false;        // scanning robot reads in its safe zone, standing still
+  bool scan_parked = false;  // scanning robot reads in its safe zone, standing still
   bool cut_parked = false;
   bool scan_moving = false;
   bool cut_moving = false;
-  bool fresh_scan = false;         // this carcass was scanned since the last abort/restart (I8)
-  bool in_cut_window = false;      // the cycle is between a cut's approach and its retract (I9)
+  bool fresh_scan = false;     // this carcass was scanned since the last abort/restart (I8)
+  bool in_cut_window = false;  // the cycle is between a cut's approach and its retract (I9)
   bool cutter_fault = false;
 };
 
 enum class RequestKind : std::uint8_t {
-  RobotMotion,  // a robot command that moves it (scan/calib pose, path, park, sterilise)
-  CutPath,      // the cutting robot runs a cut (approach to retract)
-  ClampClose,   // a close solenoid on
-  ClampOpen,    // an open solenoid on
+  RobotMotion,    // a robot command that moves it (scan/calib pose, path, park, sterilise)
+  CutPath,        // the cutting robot runs a cut (approach to retract)
+  ClampClose,     // a close solenoid on
+  ClampOpen,      // an open solenoid on
   BothSolenoids,  // both solenoids of one valve on at once
   CutterOn,
 };

@@ -6,13 +6,13 @@ namespace ovicut::app {
 
 const char* to_string(State s) {
   static constexpr const char* kNames[kStateCount] = {
-      "Stopped", "Resetting", "Idle", "Starting", "Execute", "Completing", "Complete", "Holding", "Held",
-      "Unholding", "Suspending", "Suspended", "Unsuspending", "Stopping", "Aborting", "Aborted", "Clearing"};
+      "Stopped",   "Resetting",  "Idle",      "Starting",     "Execute",  "Completing", "Complete", "Holding", "Held",
+      "Unholding", "Suspending", "Suspended", "Unsuspending", "Stopping", "Aborting",   "Aborted",  "Clearing"};
   return kNames[static_cast<int>(s)];
 }
 
 const char* to_string(Command c) {
-  static constexpr const char* kNames[kCommandCount] = {"Reset", "Start", "Stop", "Hold", "Unhold",
+  static constexpr const char* kNames[kCommandCount] = {"Reset",   "Start",     "Stop",  "Hold", "Unhold",
                                                         "Suspend", "Unsuspend", "Abort", "Clear"};
   return kNames[static_cast<int>(c)];
 }
@@ -21,7 +21,8 @@ std::optional<Command> command_from_string(const char* name) {
   for (int i = 0; i < kCommandCount; ++i) {
     const char* a = to_string(static_cast<Command>(i));
     const char* b = name;
-    while (*a != '\0' && *b != '\0' && std::tolower(static_cast<unsigned char>(*a)) == std::tolower(static_cast<unsigned char>(*b))) {
+    while (*a != '\0' && *b != '\0' &&
+           std::tolower(static_cast<unsigned char>(*a)) == std::tolower(static_cast<unsigned char>(*b))) {
       ++a;
       ++b;
     }
@@ -37,7 +38,8 @@ std::optional<State> after_command(State s, Command c) {
       if (s == S::Aborting || s == S::Aborted) return std::nullopt;
       return S::Aborting;
     case Command::Stop:
-      if (s == S::Stopped || s == S::Stopping || s == S::Aborting || s == S::Aborted || s == S::Clearing) return std::nullopt;
+      if (s == S::Stopped || s == S::Stopping || s == S::Aborting || s == S::Aborted || s == S::Clearing)
+        return std::nullopt;
       return S::Stopping;
     case Command::Clear:
       return s == S::Aborted ? std::optional<State>(S::Clearing) : std::nullopt;
@@ -63,18 +65,30 @@ std::optional<State> after_command(State s, Command c) {
 std::optional<State> after_complete(State s) {
   using S = State;
   switch (s) {
-    case S::Resetting: return S::Idle;
-    case S::Starting: return S::Execute;
-    case S::Execute: return S::Completing;
-    case S::Completing: return S::Complete;
-    case S::Holding: return S::Held;
-    case S::Unholding: return S::Execute;
-    case S::Suspending: return S::Suspended;
-    case S::Unsuspending: return S::Execute;
-    case S::Stopping: return S::Stopped;
-    case S::Aborting: return S::Aborted;
-    case S::Clearing: return S::Stopped;
-    default: return std::nullopt;
+    case S::Resetting:
+      return S::Idle;
+    case S::Starting:
+      return S::Execute;
+    case S::Execute:
+      return S::Completing;
+    case S::Completing:
+      return S::Complete;
+    case S::Holding:
+      return S::Held;
+    case S::Unholding:
+      return S::Execute;
+    case S::Suspending:
+      return S::Suspended;
+    case S::Unsuspending:
+      return S::Execute;
+    case S::Stopping:
+      return S::Stopped;
+    case S::Aborting:
+      return S::Aborted;
+    case S::Clearing:
+      return S::Stopped;
+    default:
+      return std::nullopt;
   }
 }
 

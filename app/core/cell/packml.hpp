@@ -13,8 +13,23 @@
 namespace ovicut::app {
 
 enum class State : std::uint8_t {
-  Stopped, Resetting, Idle, Starting, Execute, Completing, Complete, Holding, Held,
-  Unholding, Suspending, Suspended, Unsuspending, Stopping, Aborting, Aborted, Clearing,
+  Stopped,
+  Resetting,
+  Idle,
+  Starting,
+  Execute,
+  Completing,
+  Complete,
+  Holding,
+  Held,
+  Unholding,
+  Suspending,
+  Suspended,
+  Unsuspending,
+  Stopping,
+  Aborting,
+  Aborted,
+  Clearing,
 };
 inline constexpr int kStateCount = 17;
 

@@ -34,7 +34,7 @@ class PlanService {
   virtual ~PlanService() = default;
   virtual bool submit(const PlanJob& job) = 0;  // false when busy
   virtual PlanStatus poll() = 0;
-  virtual void acknowledge() = 0;               // back to Idle after Done/Failed
+  virtual void acknowledge() = 0;  // back to Idle after Done/Failed
   // Valid while Done, until acknowledge(): cuts in run order (cfg cutting.order).
   [[nodiscard]] virtual int cut_count() const = 0;
   [[nodiscard]] virtual int cut_id(int i) const = 0;

@@ -16,7 +16,9 @@ constexpr std::size_t kMaxAnswer = 16 * 1024;
 class Fd {
  public:
   explicit Fd(int fd) : fd_(fd) {}
-  ~Fd() { if (fd_ >= 0) ::close(fd_); }
+  ~Fd() {
+    if (fd_ >= 0) ::close(fd_);
+  }
   Fd(const Fd&) = delete;
   Fd& operator=(const Fd&) = delete;
   [[nodiscard]] int get() const { return fd_; }
@@ -26,8 +28,8 @@ class Fd {
 };
 }  // namespace
 
-ControlSendResult send_control_command(const std::string& socket_path, const std::string& line,
-                                       std::string& reply, int timeout_ms) {
+ControlSendResult send_control_command(const std::string& socket_path, const std::string& line, std::string& reply,
+                                       int timeout_ms) {
   using Clock = std::chrono::steady_clock;
   const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
   auto left_ms = [&] {

@@ -14,7 +14,7 @@ enum class ControlSendResult {
 
 // Connects, sends `line` + '\n', reads one answer line. Bounded by timeout_ms
 // in total; the server itself answers "pending" after ~1 s.
-ControlSendResult send_control_command(const std::string& socket_path, const std::string& line,
-                                       std::string& reply, int timeout_ms);
+ControlSendResult send_control_command(const std::string& socket_path, const std::string& line, std::string& reply,
+                                       int timeout_ms);
 
 }  // namespace ovicut::app

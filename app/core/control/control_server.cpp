@@ -59,7 +59,7 @@ bool ControlServer::start(std::string* error) {
   sockaddr_un addr{};
   if (!fill_addr(path_, addr)) return fail("control socket path empty or longer than 107 bytes", 0);
 
-  struct stat st{};
+  struct stat st {};
   if (::lstat(path_.c_str(), &st) == 0) {
     if (!S_ISSOCK(st.st_mode)) return fail("exists and is not a socket; not removing it", 0);
     const int probe = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
@@ -141,8 +141,8 @@ void ControlServer::handle_line(Client& c, std::int64_t now_ms) {
   while (!s.empty() && blank(s.front())) s.remove_prefix(1);
   while (!s.empty() && blank(s.back())) s.remove_suffix(1);
   ControlCommand cmd{};
-  if (s.size() == 6 && (s[0] | 0x20) == 's' && (s[1] | 0x20) == 't' && (s[2] | 0x20) == 'a' &&
-      (s[3] | 0x20) == 't' && (s[4] | 0x20) == 'u' && (s[5] | 0x20) == 's') {
+  if (s.size() == 6 && (s[0] | 0x20) == 's' && (s[1] | 0x20) == 't' && (s[2] | 0x20) == 'a' && (s[3] | 0x20) == 't' &&
+      (s[4] | 0x20) == 'u' && (s[5] | 0x20) == 's') {
     StatusSnapshot snap;
     if (status_ == nullptr || !status_->read(snap)) {
       answer(c, "error", "no status published yet");

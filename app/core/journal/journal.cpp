@@ -38,7 +38,7 @@ Journal::~Journal() { close(); }
 
 bool Journal::open(std::string* error) {
   if (fd_ >= 0) return true;
-  struct stat st{};
+  struct stat st {};
   const bool existed = ::stat(path_.c_str(), &st) == 0;
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0640);
   if (fd_ < 0) {

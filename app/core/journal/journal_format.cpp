@@ -24,9 +24,14 @@ class Out {
  public:
   Out(char* b, std::size_t cap) : b_(b), cap_(cap) {}
   void put(char c) {
-    if (n_ < cap_) b_[n_++] = c; else full_ = true;
+    if (n_ < cap_)
+      b_[n_++] = c;
+    else
+      full_ = true;
   }
-  void put(std::string_view s) { for (char c : s) put(c); }
+  void put(std::string_view s) {
+    for (char c : s) put(c);
+  }
   template <typename I>
   void num(I v) {
     char tmp[24];
@@ -43,8 +48,8 @@ class Out {
     std::size_t k = 0;
     for (; k < kJournalNameMax && s[k] != '\0'; ++k) {
       const char c = s[k];
-      const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                      c == '_' || c == '-';
+      const bool ok =
+          (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
       if (!ok) break;
     }
     if (k == 0) return;
@@ -156,13 +161,12 @@ std::size_t format_utc_ns(std::int64_t ns, char* buf, std::size_t cap) {
 }
 
 bool parse_utc_ns(std::string_view s, std::int64_t& ns) {
-  if (s.size() != 30 || s[4] != '-' || s[7] != '-' || s[10] != 'T' || s[13] != ':' ||
-      s[16] != ':' || s[19] != '.' || s[29] != 'Z')
+  if (s.size() != 30 || s[4] != '-' || s[7] != '-' || s[10] != 'T' || s[13] != ':' || s[16] != ':' || s[19] != '.' ||
+      s[29] != 'Z')
     return false;
   std::uint64_t y = 0, mo = 0, d = 0, h = 0, mi = 0, se = 0, fr = 0;
-  if (!read_digits(s, 0, 4, y) || !read_digits(s, 5, 2, mo) || !read_digits(s, 8, 2, d) ||
-      !read_digits(s, 11, 2, h) || !read_digits(s, 14, 2, mi) || !read_digits(s, 17, 2, se) ||
-      !read_digits(s, 20, 9, fr))
+  if (!read_digits(s, 0, 4, y) || !read_digits(s, 5, 2, mo) || !read_digits(s, 8, 2, d) || !read_digits(s, 11, 2, h) ||
+      !read_digits(s, 14, 2, mi) || !read_digits(s, 17, 2, se) || !read_digits(s, 20, 9, fr))
     return false;
   if (mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || se > 60) return false;
   const std::int64_t days =
@@ -172,8 +176,7 @@ bool parse_utc_ns(std::string_view s, std::int64_t& ns) {
   return true;
 }
 
-std::size_t format_journal_line(const JournalRecord& r, const JournalNames& names, char* buf,
-                                std::size_t cap) {
+std::size_t format_journal_line(const JournalRecord& r, const JournalNames& names, char* buf, std::size_t cap) {
   if (cap < kJournalLineMax) return 0;
   const std::size_t t = format_utc_ns(r.wall_ns, buf, cap);
   Out o(buf + t, cap - t);
@@ -242,8 +245,8 @@ bool parse_journal_line(std::string_view line, JournalRecord& out) {
   const std::size_t sp = s.find(' ');
   if (sp == std::string_view::npos || !parse_record_type(s.substr(0, sp), out.type)) return false;
   s.remove_prefix(sp + 1);
-  if (!take_num(s, "state=", state, true) || !take_num(s, "phase=", phase, true) ||
-      !take_num(s, "code=", out.code) || !take_num(s, "a=", out.a) || !take_num(s, "b=", out.b))
+  if (!take_num(s, "state=", state, true) || !take_num(s, "phase=", phase, true) || !take_num(s, "code=", out.code) ||
+      !take_num(s, "a=", out.a) || !take_num(s, "b=", out.b))
     return false;
   if (state > 255 || phase > 255) return false;
   out.state = static_cast<std::uint8_t>(state);

@@ -44,8 +44,7 @@ std::uint32_t crc32(const void* data, std::size_t n, std::uint32_t crc = 0);
 
 // Formats r as one line ending in '\n' into buf (capacity cap >=
 // kJournalLineMax). Returns the length, or 0 if cap is too small.
-std::size_t format_journal_line(const JournalRecord& r, const JournalNames& names,
-                                char* buf, std::size_t cap);
+std::size_t format_journal_line(const JournalRecord& r, const JournalNames& names, char* buf, std::size_t cap);
 
 // Parses one line (without its '\n'): false if the CRC is wrong or any field
 // is malformed; out is then unspecified.

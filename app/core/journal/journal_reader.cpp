@@ -74,7 +74,7 @@ void JournalRecoveryBuilder::add(const JournalRecord& r) {
 
 Expected<JournalRecovery, JournalError> read_journal(const std::string& path) {
   JournalRecoveryBuilder b;
-  struct stat st{};
+  struct stat st {};
   if (::stat(path.c_str(), &st) != 0 && errno == ENOENT) return b.result();
   auto scan = for_each_journal_record(path, [&](const JournalRecord& r, std::size_t) { b.add(r); });
   if (!scan) return unexpected(scan.error());

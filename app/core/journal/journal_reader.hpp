@@ -43,11 +43,11 @@ Expected<JournalScan, JournalError> for_each_journal_record(
 struct JournalRecovery {
   std::size_t records = 0;
   std::size_t skipped = 0;
-  bool carcass_in_cell = false;   // a CarcassStart without its CarcassEnd
-  std::uint32_t carcass_id = 0;   // that carcass (0 if none)
-  std::uint8_t last_phase = 0;    // phase of the open carcass's last record, else of the last record
-  std::uint8_t last_state = 0;    // state of the last record
-  bool last_cycle_ended = false;  // the last CarcassStart has its CarcassEnd
+  bool carcass_in_cell = false;       // a CarcassStart without its CarcassEnd
+  std::uint32_t carcass_id = 0;       // that carcass (0 if none)
+  std::uint8_t last_phase = 0;        // phase of the open carcass's last record, else of the last record
+  std::uint8_t last_state = 0;        // state of the last record
+  bool last_cycle_ended = false;      // the last CarcassStart has its CarcassEnd
   std::uint32_t last_carcass_id = 0;  // id of the last CarcassStart (0: none): a counter resumes after it
 };
 

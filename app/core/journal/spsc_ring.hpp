@@ -25,8 +25,7 @@ class SpscRing {
   static_assert(std::is_trivially_copyable_v<T>, "SpscRing holds plain records");
 
  public:
-  explicit SpscRing(std::size_t capacity)
-      : mask_(round_up(capacity) - 1), slots_(std::make_unique<T[]>(mask_ + 1)) {}
+  explicit SpscRing(std::size_t capacity) : mask_(round_up(capacity) - 1), slots_(std::make_unique<T[]>(mask_ + 1)) {}
   SpscRing(const SpscRing&) = delete;
   SpscRing& operator=(const SpscRing&) = delete;
 
@@ -69,9 +68,9 @@ class SpscRing {
   const std::size_t mask_;
   std::unique_ptr<T[]> slots_;
   alignas(64) std::atomic<std::size_t> head_{0};  // written by the producer
-  std::size_t tail_cache_ = 0;                      // producer's view of tail_
+  std::size_t tail_cache_ = 0;                    // producer's view of tail_
   alignas(64) std::atomic<std::size_t> tail_{0};  // written by the consumer
-  std::size_t head_cache_ = 0;                      // consumer's view of head_
+  std::size_t head_cache_ = 0;                    // consumer's view of head_
 };
 
 }  // namespace ovicut::app

@@ -27,8 +27,8 @@ Expected<CalibXY, FileError> parse_calib_xy(const std::string& text, const std::
   try {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    return unexpected(FileError{name + ":" + std::to_string(line_of(text, e.byte == 0 ? 0 : e.byte - 1)) +
-                                ": JSON syntax error"});
+    return unexpected(
+        FileError{name + ":" + std::to_string(line_of(text, e.byte == 0 ? 0 : e.byte - 1)) + ": JSON syntax error"});
   }
   if (!j.is_object()) return unexpected(FileError{name + ":1: expected a JSON object"});
   CalibXY out;
@@ -49,7 +49,8 @@ Expected<CalibXY, FileError> parse_calib_xy(const std::string& text, const std::
       }
     }
     if (!M.allFinite()) return fail("not finite");
-    if ((M.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9) return fail("last row must be 0 0 0 1");
+    if ((M.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9)
+      return fail("last row must be 0 0 0 1");
     Mat3 R = M.topLeftCorner<3, 3>();
     if ((R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-3 || std::abs(R.determinant() - 1) > 1e-3)
       return fail("rotation not orthonormal with determinant +1");

@@ -99,8 +99,8 @@ std::string plan_json_text(const plan::Plan& plan, double plan_time_ms) {
     pose(s, cut.retract);
     s += c + 1 < plan.cuts.size() ? "},\n" : "}\n";
   }
-  s += "  ],\n  \"points_in\": " + std::to_string(plan.points_in) + ", \"points_used\": " +
-       std::to_string(plan.points_used) + ", ";
+  s += "  ],\n  \"points_in\": " + std::to_string(plan.points_in) +
+       ", \"points_used\": " + std::to_string(plan.points_used) + ", ";
   num(s, "plan_time_ms", plan_time_ms);
   s += "\n}\n";
   return s;

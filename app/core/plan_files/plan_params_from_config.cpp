@@ -24,7 +24,8 @@ plan::PlanParams plan_params_from_config(const config::CellConfig& cfg, const Po
   p.facing_max_deg = c.facing_max_deg;
   p.part_gap_mm = c.part_gap_mm;
   p.foreleg_min_reach_mm = c.foreleg_min_reach_mm;
-  p.max_points = static_cast<std::size_t>(cfg.capacity.max_points_per_scan) * static_cast<std::size_t>(cfg.capacity.max_scans);
+  p.max_points =
+      static_cast<std::size_t>(cfg.capacity.max_points_per_scan) * static_cast<std::size_t>(cfg.capacity.max_scans);
   p.max_voxels = static_cast<std::size_t>(c.max_voxels);
   p.max_waypoints_per_cut = static_cast<std::size_t>(cfg.capacity.max_waypoints_per_cut);
   p.scan_robot_base = Y.inverse().t;

@@ -18,7 +18,7 @@
 namespace ovicut::app {
 
 struct RapidOptions {
-  Pose tool;                 // {U} in {E2}
+  Pose tool;  // {U} in {E2}
   double speed_mm_s = 250;
   int zone_mm = 1;
   double tool_mass_kg = 10;  // tooldata load (not in the configuration: a placeholder to adjust)

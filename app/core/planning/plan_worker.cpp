@@ -120,9 +120,9 @@ void PlanWorker::work() {
 void PlanWorker::write_files(const plan::Plan& p, double ms) {
   const std::string base = out_dir_ + "/carcass-" + std::to_string(job_.carcass_id);
   bool ok = static_cast<bool>(write_file_atomic(base + ".plan.json", plan_json_text(p, ms)));
-  ok = static_cast<bool>(write_file_atomic(base + ".plan.svg",
-                                           plan_svg_text(p, planner_->filtered(),
-                                                         "ovicut sim: carcass " + std::to_string(job_.carcass_id)))) &&
+  ok = static_cast<bool>(write_file_atomic(
+           base + ".plan.svg",
+           plan_svg_text(p, planner_->filtered(), "ovicut sim: carcass " + std::to_string(job_.carcass_id)))) &&
        ok;
   RapidOptions ro;
   ro.tool = cfg_.cutter.tool;

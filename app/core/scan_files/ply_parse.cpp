@@ -26,32 +26,74 @@ Type type_of(std::string_view s) {
 }
 std::size_t size_of(Type t) {
   switch (t) {
-    case Type::I8: case Type::U8: return 1;
-    case Type::I16: case Type::U16: return 2;
-    case Type::I32: case Type::U32: case Type::F32: return 4;
-    case Type::F64: return 8;
-    case Type::None: return 0;
+    case Type::I8:
+    case Type::U8:
+      return 1;
+    case Type::I16:
+    case Type::U16:
+      return 2;
+    case Type::I32:
+    case Type::U32:
+    case Type::F32:
+      return 4;
+    case Type::F64:
+      return 8;
+    case Type::None:
+      return 0;
   }
   return 0;
 }
 double load(const char* p, Type t) {
   switch (t) {
-    case Type::I8: { std::int8_t v; std::memcpy(&v, p, 1); return v; }
-    case Type::U8: { std::uint8_t v; std::memcpy(&v, p, 1); return v; }
-    case Type::I16: { std::int16_t v; std::memcpy(&v, p, 2); return v; }
-    case Type::U16: { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
-    case Type::I32: { std::int32_t v; std::memcpy(&v, p, 4); return v; }
-    case Type::U32: { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
-    case Type::F32: { float v; std::memcpy(&v, p, 4); return v; }
-    case Type::F64: { double v; std::memcpy(&v, p, 8); return v; }
-    case Type::None: return 0;
+    case Type::I8: {
+      std::int8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case Type::U8: {
+      std::uint8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case Type::I16: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case Type::U16: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case Type::I32: {
+      std::int32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case Type::U32: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case Type::F32: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case Type::F64: {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
+    case Type::None:
+      return 0;
   }
   return 0;
 }
 
 struct Property {
-  Type type = Type::None;       // scalar type, or the list's item type
-  Type count_type = Type::None; // list: the count's type; None for scalars
+  Type type = Type::None;        // scalar type, or the list's item type
+  Type count_type = Type::None;  // list: the count's type; None for scalars
   std::string name;
 };
 struct Element {
@@ -129,9 +171,14 @@ bool parse_ply(std::span<const char> bytes, const std::string& name, std::size_t
     }
     if (t[0] == "format") {
       if (n != 3) return err = at_line(name, L.line, "bad header: format needs a type and a version"), false;
-      if (t[1] == "ascii") fmt = Fmt::Ascii;
-      else if (t[1] == "binary_little_endian") fmt = Fmt::Binary;
-      else return err = at_line(name, L.line, "unsupported format \"" + std::string(t[1]) + "\" (ascii or binary_little_endian)"), false;
+      if (t[1] == "ascii")
+        fmt = Fmt::Ascii;
+      else if (t[1] == "binary_little_endian")
+        fmt = Fmt::Binary;
+      else
+        return err = at_line(name, L.line,
+                             "unsupported format \"" + std::string(t[1]) + "\" (ascii or binary_little_endian)"),
+               false;
       continue;
     }
     if (t[0] == "element") {
@@ -148,7 +195,8 @@ bool parse_ply(std::span<const char> bytes, const std::string& name, std::size_t
         if (n != 5) return err = at_line(name, L.line, "bad header: property list needs two types and a name"), false;
         p.count_type = type_of(t[2]);
         p.type = type_of(t[3]);
-        if (p.count_type == Type::None || p.type == Type::None || p.count_type == Type::F32 || p.count_type == Type::F64)
+        if (p.count_type == Type::None || p.type == Type::None || p.count_type == Type::F32 ||
+            p.count_type == Type::F64)
           return err = at_line(name, L.line, "bad header: bad list type"), false;
         p.name = std::string(t[4]);
       } else {
@@ -186,8 +234,9 @@ bool parse_ply(std::span<const char> bytes, const std::string& name, std::size_t
     if (xyz[static_cast<std::size_t>(a)] < 0)
       return err = at_line(name, V.line, std::string("bad header: vertex has no ") + "xyz"[a] + " property"), false;
   if (V.count > max_points || V.count > out.capacity())
-    return err = at_line(name, V.line, std::to_string(V.count) + " vertices exceed the capacity of " +
-                                           std::to_string(std::min(max_points, out.capacity())) + " points per scan"),
+    return err = at_line(name, V.line,
+                         std::to_string(V.count) + " vertices exceed the capacity of " +
+                             std::to_string(std::min(max_points, out.capacity())) + " points per scan"),
            false;
   out.clear();
 
@@ -197,14 +246,16 @@ bool parse_ply(std::span<const char> bytes, const std::string& name, std::size_t
       const Element& E = elems[e];
       for (std::size_t r = 0; r < E.count; ++r) {
         if (!L.next(ln))
-          return err = at_line(name, L.line + 1, "count larger than the data: element " + E.name + " declares " +
-                                                     std::to_string(E.count) + ", the file ends after " + std::to_string(r)),
+          return err = at_line(name, L.line + 1,
+                               "count larger than the data: element " + E.name + " declares " +
+                                   std::to_string(E.count) + ", the file ends after " + std::to_string(r)),
                  false;
         if (e != vi) continue;
         const std::size_t n = split(ln, tok);
         if (n < V.props.size())
-          return err = at_line(name, L.line, "vertex " + std::to_string(r) + " has " + std::to_string(n) + " values, the header declares " +
-                                                 std::to_string(V.props.size())),
+          return err = at_line(name, L.line,
+                               "vertex " + std::to_string(r) + " has " + std::to_string(n) +
+                                   " values, the header declares " + std::to_string(V.props.size())),
                  false;
         std::array<double, 3> v{};
         for (std::size_t a = 0; a < 3; ++a) {
@@ -254,13 +305,15 @@ bool parse_ply(std::span<const char> bytes, const std::string& name, std::size_t
   if (fixed) {
     const std::size_t need = V.count * stride;
     if (pos + need > size)
-      return err = at_byte(name, size, "count larger than the data: " + std::to_string(V.count) + " vertices of " +
-                                           std::to_string(stride) + " bytes need " + std::to_string(need) + " bytes from byte " +
-                                           std::to_string(pos)),
+      return err = at_byte(name, size,
+                           "count larger than the data: " + std::to_string(V.count) + " vertices of " +
+                               std::to_string(stride) + " bytes need " + std::to_string(need) + " bytes from byte " +
+                               std::to_string(pos)),
              false;
     out.resize(V.count);
     cloud::Point* dst = out.data();
-    const bool packed_float = tx == Type::F32 && ty == Type::F32 && tz == Type::F32 && off[1] == off[0] + 4 && off[2] == off[0] + 8;
+    const bool packed_float =
+        tx == Type::F32 && ty == Type::F32 && tz == Type::F32 && off[1] == off[0] + 4 && off[2] == off[0] + 8;
     for (std::size_t r = 0; r < V.count; ++r) {
       const char* rec = b + pos + r * stride;
       float x, y, z;
@@ -275,7 +328,8 @@ bool parse_ply(std::span<const char> bytes, const std::string& name, std::size_t
       }
       if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) {
         out.clear();
-        return err = at_byte(name, pos + r * stride, "NaN or infinite coordinate in vertex " + std::to_string(r)), false;
+        return err = at_byte(name, pos + r * stride, "NaN or infinite coordinate in vertex " + std::to_string(r)),
+               false;
       }
       dst[r] = cloud::Point(x, y, z);
     }
@@ -302,8 +356,9 @@ bool parse_ply(std::span<const char> bytes, const std::string& name, std::size_t
       pos += size_of(p.type);
     }
     if (pos > size)
-      return err = at_byte(name, size, "count larger than the data: the file ends in vertex " + std::to_string(r) + " of " +
-                                           std::to_string(V.count)),
+      return err = at_byte(name, size,
+                           "count larger than the data: the file ends in vertex " + std::to_string(r) + " of " +
+                               std::to_string(V.count)),
              false;
     if (!finite3(v[0], v[1], v[2]))
       return err = at_byte(name, rec, "NaN or infinite coordinate in vertex " + std::to_string(r)), false;
@@ -331,7 +386,8 @@ bool parse_xyz(std::span<const char> bytes, const std::string& name, std::size_t
     }
     if (!finite3(v[0], v[1], v[2])) return err = at_line(name, L.line, "NaN or infinite coordinate"), false;
     if (out.size() >= cap)
-      return err = at_line(name, L.line, "more points than the capacity of " + std::to_string(cap) + " per scan"), false;
+      return err = at_line(name, L.line, "more points than the capacity of " + std::to_string(cap) + " per scan"),
+             false;
     out.push_back(cloud::Point(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])));
   }
   return true;

@@ -54,8 +54,8 @@ Expected<std::size_t, FileError> ScanReader::read(const std::string& path, const
 Expected<std::size_t, FileError> ScanReader::parse(std::span<const char> bytes, const std::string& shown, bool ply) {
   cloud_.clear();
   std::string err;
-  const bool ok = ply ? parse_ply(bytes, shown, max_points_, cloud_, err)
-                      : parse_xyz(bytes, shown, max_points_, cloud_, err);
+  const bool ok =
+      ply ? parse_ply(bytes, shown, max_points_, cloud_, err) : parse_xyz(bytes, shown, max_points_, cloud_, err);
   if (!ok) return unexpected(FileError{err});
   return cloud_.size();
 }

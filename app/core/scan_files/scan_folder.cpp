@@ -30,7 +30,9 @@ Expected<std::vector<ScanEntry>, FileError> read_poses(const std::string& dir, s
   std::vector<ScanEntry> out;
   std::string_view text(buf.data(), buf.size());
   std::size_t line = 0;
-  auto fail = [&](const std::string& what) { return unexpected(FileError{path + ":" + std::to_string(line) + ": " + what}); };
+  auto fail = [&](const std::string& what) {
+    return unexpected(FileError{path + ":" + std::to_string(line) + ": " + what});
+  };
   while (!text.empty()) {
     const std::size_t nl = text.find('\n');
     std::string_view ln = trim(text.substr(0, nl));

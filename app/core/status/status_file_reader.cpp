@@ -132,8 +132,7 @@ void print_status(const StatusFile& f, std::int64_t now_wall_ns, std::ostream& o
   char ts[32];
   const std::size_t n = format_utc_ns(f.meta.written_wall_ns, ts, sizeof ts);
   std::snprintf(b, sizeof b, "written:    %.*s (%.1f s ago) by pid %lld\n", static_cast<int>(n), ts,
-                static_cast<double>(now_wall_ns - f.meta.written_wall_ns) * 1e-9,
-                static_cast<long long>(f.meta.pid));
+                static_cast<double>(now_wall_ns - f.meta.written_wall_ns) * 1e-9, static_cast<long long>(f.meta.pid));
   out << b;
 }
 

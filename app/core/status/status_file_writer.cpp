@@ -19,8 +19,7 @@ std::int64_t wall_now_ns() {
 }
 }  // namespace
 
-StatusFileWriter::StatusFileWriter(const StatusPublisher& source, std::string path,
-                                   std::chrono::milliseconds period)
+StatusFileWriter::StatusFileWriter(const StatusPublisher& source, std::string path, std::chrono::milliseconds period)
     : source_(source),
       path_(std::move(path)),
       tmp_path_(path_ + ".tmp"),
@@ -70,15 +69,19 @@ bool StatusFileWriter::write_once() {
     std::size_t off = 0;
     for (int tries = 0; ok && off < n && tries < 8; ++tries) {
       const ssize_t w = ::write(fd, buf_.get() + off, n - off);
-      if (w > 0) off += static_cast<std::size_t>(w);
-      else if (w < 0 && errno != EINTR) ok = false;
+      if (w > 0)
+        off += static_cast<std::size_t>(w);
+      else if (w < 0 && errno != EINTR)
+        ok = false;
     }
     ok = ok && off == n;
     if (::close(fd) != 0) ok = false;
   }
   if (ok) ok = ::rename(tmp_path_.c_str(), path_.c_str()) == 0;
-  if (ok) writes_.fetch_add(1, std::memory_order_relaxed);
-  else errors_.fetch_add(1, std::memory_order_relaxed);
+  if (ok)
+    writes_.fetch_add(1, std::memory_order_relaxed);
+  else
+    errors_.fetch_add(1, std::memory_order_relaxed);
   return ok;
 }
 

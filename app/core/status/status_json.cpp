@@ -13,9 +13,14 @@ class Out {
  public:
   Out(char* b, std::size_t cap) : b_(b), cap_(cap) {}
   void put(char c) {
-    if (n_ < cap_) b_[n_++] = c; else full_ = true;
+    if (n_ < cap_)
+      b_[n_++] = c;
+    else
+      full_ = true;
   }
-  void put(std::string_view s) { for (char c : s) put(c); }
+  void put(std::string_view s) {
+    for (char c : s) put(c);
+  }
   void str(const char* s, std::size_t max) {
     constexpr char kHex[] = "0123456789abcdef";
     put('"');
@@ -67,34 +72,71 @@ std::size_t format_status_json(const StatusSnapshot& s, const StatusMeta& m, cha
   if (cap < kStatusJsonMax) return 0;
   Out o(buf, cap);
   o.put('{');
-  o.key("state"); o.str(s.state, sizeof s.state); o.put(',');
-  o.key("mode"); o.str(s.mode, sizeof s.mode); o.put(',');
-  o.key("phase"); o.str(s.phase, sizeof s.phase); o.put(',');
-  o.key("carcass_id"); o.num(s.carcass_id); o.put(',');
-  o.key("alarms"); o.put('[');
+  o.key("state");
+  o.str(s.state, sizeof s.state);
+  o.put(',');
+  o.key("mode");
+  o.str(s.mode, sizeof s.mode);
+  o.put(',');
+  o.key("phase");
+  o.str(s.phase, sizeof s.phase);
+  o.put(',');
+  o.key("carcass_id");
+  o.num(s.carcass_id);
+  o.put(',');
+  o.key("alarms");
+  o.put('[');
   const std::uint32_t n = s.alarm_count < kStatusMaxAlarms ? s.alarm_count : kStatusMaxAlarms;
   for (std::uint32_t i = 0; i < n; ++i) {
     if (i) o.put(',');
     o.str(s.alarms[i], kStatusAlarmSize);
   }
   o.put("],");
-  o.key("counters"); o.put('{');
-  o.key("carcasses_completed"); o.num(s.carcasses_completed); o.put(',');
-  o.key("carcasses_aborted"); o.num(s.carcasses_aborted); o.put(',');
-  o.key("cuts_done"); o.num(s.cuts_done); o.put(',');
-  o.key("alarms_raised"); o.num(s.alarms_raised); o.put(',');
-  o.key("cycle_overruns"); o.num(s.cycle_overruns); o.put("},");
-  o.key("last_cycle_time_s"); o.real(s.last_cycle_time_s); o.put(',');
-  o.key("uptime_s"); o.real(s.uptime_s); o.put(',');
-  o.key("compute_us"); o.put('{');
-  o.key("p99"); o.real(s.compute_p99_us); o.put(',');
-  o.key("max"); o.real(s.compute_max_us); o.put("},");
-  o.key("sequence"); o.num(s.sequence); o.put(',');
-  o.key("pid"); o.num(m.pid); o.put(',');
+  o.key("counters");
+  o.put('{');
+  o.key("carcasses_completed");
+  o.num(s.carcasses_completed);
+  o.put(',');
+  o.key("carcasses_aborted");
+  o.num(s.carcasses_aborted);
+  o.put(',');
+  o.key("cuts_done");
+  o.num(s.cuts_done);
+  o.put(',');
+  o.key("alarms_raised");
+  o.num(s.alarms_raised);
+  o.put(',');
+  o.key("cycle_overruns");
+  o.num(s.cycle_overruns);
+  o.put("},");
+  o.key("last_cycle_time_s");
+  o.real(s.last_cycle_time_s);
+  o.put(',');
+  o.key("uptime_s");
+  o.real(s.uptime_s);
+  o.put(',');
+  o.key("compute_us");
+  o.put('{');
+  o.key("p99");
+  o.real(s.compute_p99_us);
+  o.put(',');
+  o.key("max");
+  o.real(s.compute_max_us);
+  o.put("},");
+  o.key("sequence");
+  o.num(s.sequence);
+  o.put(',');
+  o.key("pid");
+  o.num(m.pid);
+  o.put(',');
   char ts[32];
   const std::size_t tn = format_utc_ns(m.written_wall_ns, ts, sizeof ts);
-  o.key("written_at"); o.put('"'); o.put(std::string_view(ts, tn)); o.put("\",");
-  o.key("period_ms"); o.num(m.period_ms);
+  o.key("written_at");
+  o.put('"');
+  o.put(std::string_view(ts, tn));
+  o.put("\",");
+  o.key("period_ms");
+  o.num(m.period_ms);
   o.put("}\n");
   return o.size();
 }

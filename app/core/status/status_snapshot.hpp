@@ -14,22 +14,22 @@ inline constexpr std::size_t kStatusMaxAlarms = 8;
 inline constexpr std::size_t kStatusAlarmSize = 32;
 
 struct StatusSnapshot {
-  char state[kStatusNameSize] = {};  // PackML state name, e.g. "Execute"
-  char mode[kStatusNameSize] = {};   // "production", "calibration", ...
-  char phase[kStatusNameSize] = {};  // cycle phase name, e.g. "scan"; "" outside a cycle
-  std::uint32_t carcass_id = 0;      // 0: none in the cell
-  std::uint32_t alarm_count = 0;     // active alarms listed in alarms[0..count) (<= 8)
+  char state[kStatusNameSize] = {};                      // PackML state name, e.g. "Execute"
+  char mode[kStatusNameSize] = {};                       // "production", "calibration", ...
+  char phase[kStatusNameSize] = {};                      // cycle phase name, e.g. "scan"; "" outside a cycle
+  std::uint32_t carcass_id = 0;                          // 0: none in the cell
+  std::uint32_t alarm_count = 0;                         // active alarms listed in alarms[0..count) (<= 8)
   char alarms[kStatusMaxAlarms][kStatusAlarmSize] = {};  // stable codes, e.g. "PRESSURE_LOW"
   std::uint64_t carcasses_completed = 0;
   std::uint64_t carcasses_aborted = 0;
   std::uint64_t cuts_done = 0;
   std::uint64_t alarms_raised = 0;
-  std::uint64_t cycle_overruns = 0;   // control-cycle periods missed
-  double last_cycle_time_s = 0;       // the last finished carcass cycle
+  std::uint64_t cycle_overruns = 0;  // control-cycle periods missed
+  double last_cycle_time_s = 0;      // the last finished carcass cycle
   double uptime_s = 0;
-  double compute_p99_us = 0;          // control-cycle compute time
+  double compute_p99_us = 0;  // control-cycle compute time
   double compute_max_us = 0;
-  std::uint64_t sequence = 0;         // set by StatusPublisher::publish (count of publishes)
+  std::uint64_t sequence = 0;  // set by StatusPublisher::publish (count of publishes)
 
   // Bounded, NUL-terminated copies; no allocation.
   void set_state(std::string_view s);
