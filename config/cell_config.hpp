@@ -101,7 +101,16 @@ struct ScanConfig {
   std::vector<ScanPose> poses;  // the paper: 25 = 5 areas x 5 scans
 };
 
+// How ovicut reaches the scanner: the scanner link to the bridge on the
+// scanner PC (docs/scanner-link.md), or none (every scan fails; `ovicut sim`
+// uses its simulated scanner whatever this says).
+enum class ScannerTransport { None, Tcp };
+
 struct ScannerConfig {
+  ScannerTransport transport = ScannerTransport::None;
+  std::string address = "127.0.0.1:47300";  // HOST:PORT of the bridge
+  std::string host = "127.0.0.1";           // address split by the loader
+  int port = 47300;
   double working_distance_mm = 640;  // best focus (the paper)
   double range_min_mm = 400, range_max_mm = 900;
   double fov_h_deg = 60, fov_v_deg = 45;

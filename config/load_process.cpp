@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "config/load_sections.hpp"
 
@@ -27,6 +28,18 @@ void load_scan(Section s, ScanConfig& sc, std::size_t max_scans) {
 }
 
 void load_scanner(Section s, ScannerConfig& c) {
+  c.transport = s.choice("transport", {"none", "tcp"}) == 1 ? ScannerTransport::Tcp : ScannerTransport::None;
+  c.address = s.string("address");
+  const auto colon = c.address.rfind(':');
+  const std::string port = colon == std::string::npos ? "" : c.address.substr(colon + 1);
+  if (colon == std::string::npos || colon == 0 || port.empty() || port.size() > 5 ||
+      port.find_first_not_of("0123456789") != std::string::npos || std::stoi(port) < 1 || std::stoi(port) > 65535) {
+    s.fail("address",
+           "\"" + c.address + "\" is not HOST:PORT with a port 1..65535 (expected e.g. \"192.168.10.20:47300\")");
+  }
+  c.host = c.address.substr(0, colon);
+  if (c.host.size() > 2 && c.host.front() == '[' && c.host.back() == ']') c.host = c.host.substr(1, c.host.size() - 2);
+  c.port = std::stoi(port);
   c.working_distance_mm = s.real("working_distance_mm", 50, 5000);
   c.range_min_mm = s.real("range_min_mm", 10, 5000);
   c.range_max_mm = s.real("range_max_mm", 10, 10000);

@@ -10,7 +10,8 @@
 // the surface, or an isolated speck of a few points, puts a handful. With
 // min_neighbours = k this is "at least k neighbours within ~1.5 cells", the
 // radius form of the k-nearest-neighbour test, at one hash lookup per point
-// (the 27-cell sums are computed once per coarse cell, not per point).
+// (the 27-cell sums are computed once per coarse cell, not per point, and
+// each point remembers its cell's index from the counting pass).
 //
 // A speck larger than the neighbourhood (a lump of tissue, a fixture) is not
 // an outlier by this test; fixtures are cropped first (crop.hpp).
@@ -38,7 +39,8 @@ class DensityFilter {
 
  private:
   VoxelGrid cells_;
-  std::vector<std::uint32_t> nsum_;  // per slot of cells_: 27-cell sum, or kNone
+  std::vector<std::uint32_t> cell_of_point_;  // per input point: its cell's index in cells_, or kNone
+  std::vector<std::uint32_t> nsum_;           // per cell of cells_: the 27-cell sum
 };
 
 }  // namespace ovicut::cloud

@@ -4,10 +4,13 @@
 // Storage is float (0.1 mm scanner precision at 2 m needs far less than
 // float's ~0.2 um there) to halve memory and bandwidth against double.
 // push_back on a full cloud returns false; the caller reports the overflow.
+// Large buffers are huge-page mappings (huge_alloc.hpp).
 #include <Eigen/Core>
 #include <cstddef>
 #include <span>
 #include <vector>
+
+#include "algo/cloud/huge_alloc.hpp"
 
 namespace ovicut::cloud {
 
@@ -54,7 +57,7 @@ class PointCloud {
 
  private:
   // aligned_allocator is not needed: Vector3f has no alignment requirement.
-  std::vector<Point> points_;
+  std::vector<Point, HugePageAllocator<Point>> points_;
 };
 
 }  // namespace ovicut::cloud

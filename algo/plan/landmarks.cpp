@@ -5,6 +5,47 @@
 #include <limits>
 
 namespace ovicut::plan {
+namespace {
+
+constexpr double kTipFitRadiusMm = 25.0;  // points round the farthest one used for the end's sphere
+constexpr std::size_t kTipFitMinPoints = 20;
+
+// The farthest point of a foreleg, from the sphere fitted to the points
+// within kTipFitRadiusMm of the farthest sample: the end of a limb is
+// rounded, the scans see its outermost band only at grazing angles, so the
+// farthest sample is a noisy pick from a sparse band, up to ~3 mm too high or
+// low. The fitted end's farthest point from the centre line (at the sphere
+// centre's height) is what the definition asks for, without the noise. Falls
+// back to the sample when the fit is ill-posed.
+Vec3 refine_tip(std::span<const cloud::Point> cloud, const Vec3& tip, const Eigen::Vector2d& centre) {
+  // Algebraic sphere fit: |p|^2 = 2 c.p + d, linear in (c, d); centred on tip.
+  Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d b = Eigen::Vector4d::Zero();
+  std::size_t n = 0;
+  const double r2 = kTipFitRadiusMm * kTipFitRadiusMm;
+  for (const auto& p : cloud) {
+    const Vec3 q = p.cast<double>() - tip;
+    if (q.squaredNorm() > r2) continue;
+    const Eigen::Vector4d row(2 * q.x(), 2 * q.y(), 2 * q.z(), 1.0);
+    A += row * row.transpose();
+    b += row * q.squaredNorm();
+    ++n;
+  }
+  if (n < kTipFitMinPoints) return tip;
+  const Eigen::Vector4d x = A.ldlt().solve(b);
+  const Vec3 c = x.head<3>();
+  const double rr = x(3) + c.squaredNorm();
+  if (!x.allFinite() || rr <= 0) return tip;
+  const double r = std::sqrt(rr);
+  const Vec3 cw = c + tip;
+  Eigen::Vector2d h = cw.head<2>() - centre;
+  // A plausible end: a radius of a limb, its centre inward of the sample.
+  if (r < 5.0 || r > 2 * kTipFitRadiusMm || h.norm() < 1e-6 || (tip - cw).norm() > 1.5 * r) return tip;
+  h.normalize();
+  return Vec3(cw.x() + r * h.x(), cw.y() + r * h.y(), cw.z());
+}
+
+}  // namespace
 
 Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const PlanParams& prm) {
   if (cloud.size() < 100)
@@ -55,6 +96,8 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
   }
   for (int s = 0; s < 2; ++s) {
     const double need = body_reach + prm.foreleg_min_reach_mm;
+    if (best[static_cast<std::size_t>(s)] >= need)
+      lm.foreleg_tip[static_cast<std::size_t>(s)] = refine_tip(cloud, lm.foreleg_tip[static_cast<std::size_t>(s)], c);
     if (best[static_cast<std::size_t>(s)] < need)
       return unexpected(make_error(PlanErrorCode::MissingForeleg,
                                    "missing foreleg on the %s side: farthest point %.0f mm from the centre line, "

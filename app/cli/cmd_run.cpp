@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "app/cli/commands.hpp"
+#include "app/core/realtime/memory_lock.hpp"
 #include "app/cli/exit_codes.hpp"
 #include "app/core/calib_files/calib_json.hpp"
 #include "app/core/cell/cell_journal.hpp"
@@ -24,6 +25,7 @@
 #include "app/core/status/status_file_writer.hpp"
 #include "app/core/status/status_publisher.hpp"
 #include "app/core/systemd/sd_notify.hpp"
+#include "drivers/scanner_link/scanner_link_options.hpp"
 #include "hal/linux/libmodbus_master.hpp"
 #include "hal/linux/socketcan_bus.hpp"
 #include "sim/can/udp_can_bus.hpp"
@@ -88,6 +90,9 @@ std::unique_ptr<hal::CanBus> open_link(const config::RobotLinkConfig& l, const h
 }  // namespace
 
 int run_run(const config::CellConfig& cfg, const RunOptions&) {
+  // Before anything is reserved: no page fault in the control cycle.
+  if (auto m = app::lock_process_memory(); !m)
+    std::fprintf(stderr, "ovicut run: warning: memory not locked: %s\n", m.error().c_str());
   hal::SystemClock clock;
   // Calibration: refused for production if missing, expired or out of limits.
   Pose X, Y;
@@ -103,7 +108,10 @@ int run_run(const config::CellConfig& cfg, const RunOptions&) {
   drivers::ValveTerminal vt(*master, cfg.valve_terminal, cfg.carcass_id, clock);
   auto scan_bus = open_link(cfg.scan_link, clock, "scan_link");
   auto cut_bus = open_link(cfg.cut_link, clock, "cut_link");
-  UnavailableScanner scanner;
+  // The scanner link to the bridge on the scanner PC (docs/scanner-link.md), or none.
+  std::unique_ptr<hal::Scanner> scanner = std::make_unique<UnavailableScanner>();
+  if (cfg.scanner.transport == config::ScannerTransport::Tcp)
+    scanner = std::make_unique<hal::TcpScanner>(drivers::tcp_scanner_options(cfg.scanner));
   app::PlanWorker planner(cfg, Y, cfg.paths.output_dir);
   std::filesystem::create_directories(std::filesystem::path(cfg.paths.journal).parent_path().empty()
                                           ? "."
@@ -116,7 +124,7 @@ int run_run(const config::CellConfig& cfg, const RunOptions&) {
   if (!journal.open(&err)) throw EnvironmentError("ovicut run: journal: " + err);
   NullObserver none;
   app::JournalObserver obs(journal, &none);
-  app::Cell cell(cfg, vt, *scan_bus, *cut_bus, scanner, planner, obs);
+  app::Cell cell(cfg, vt, *scan_bus, *cut_bus, *scanner, planner, obs);
   cell.set_calibration(X, Y, calib_ok);
   if (recovered->carcass_in_cell)
     cell.recover_unknown_carcass(recovered->carcass_id);

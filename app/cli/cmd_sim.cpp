@@ -2,7 +2,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -10,9 +12,12 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli/commands.hpp"
+#include "app/core/realtime/memory_lock.hpp"
 #include "app/cli/exit_codes.hpp"
 #include "app/cli/sim_cell/sim_cell.hpp"
+#include "algo/calib/so3.hpp"
 #include "app/core/calib_files/atomic_file.hpp"
+#include "app/core/calib_files/calib_json.hpp"
 
 namespace ovicut::cli {
 namespace {
@@ -42,8 +47,92 @@ SimFault parse_fault(const std::string& arg) {
   return f;
 }
 
-std::string report_json(const SimRunResult& r) {
+// What the calibration mode of `--calibrate` gave, for the summary and the report.
+struct CalibSummary {
+  bool ran = false, ok = false;
+  app::CalibRunResult result;
+  std::string file, error;
+  double err_X_deg = 0, err_X_mm = 0, err_Y_deg = 0, err_Y_mm = 0;  // against the simulator's truth
+  std::uint64_t interlock_violations = 0;
+};
+
+double angle_deg(const Mat3& a, const Mat3& b) { return rad2deg(calib::so3_log(a.transpose() * b).norm()); }
+
+// The cell's calibration mode on the simulated cell (issue 6): an empty hook,
+// both robots and the scanner, then calib.json read back and checked as the
+// cell checks it before production.
+CalibSummary run_calibration_mode(const config::CellConfig& cfg, const SimRunOptions& base) {
+  CalibSummary c;
+  c.ran = true;
+  SimRunOptions ro = base;
+  ro.calibrate = true;
+  ro.carcasses = 0;
+  ro.faults.clear();
+  ro.recover_from_journal = false;
+  c.file = (base.out_dir.empty() ? std::string(".") : base.out_dir) + "/calib.json";
+  ro.calibration_file = c.file;
+  SimCell sim(cfg, ro);
+  const SimRunResult r = sim.run();
+  c.interlock_violations = r.interlock_violations;
+  const app::Cell& cell = sim.cell();
+  if (cell.calibrations_done() == 0) {
+    const auto& f = cell.calibration_run().failure();
+    c.error = std::string("calibration mode failed (") + (f.text != nullptr ? f.text : "") + "), end state " +
+              r.end_state + ", alarms:";
+    for (std::size_t k = 0; k < cell.alarms().size(); ++k)
+      c.error += std::string(" ") + app::to_string(cell.alarms()[k].code);
+    return c;
+  }
+  c.result = cell.calibration_run().result();
+  auto file = app::read_calib_json(c.file);
+  if (!file) {
+    c.error = file.error();
+    return c;
+  }
+  if (auto v = app::check_validity(*file, cfg.calibration, std::chrono::system_clock::now()); !v) {
+    c.error = c.file + ": " + v.error();
+    return c;
+  }
+  c.err_X_deg = angle_deg(file->X.R, cfg.sim.true_X.R);
+  c.err_X_mm = (file->X.t - cfg.sim.true_X.t).norm();
+  c.err_Y_deg = angle_deg(file->Y.R, cfg.sim.true_Y.R);
+  c.err_Y_mm = (file->Y.t - cfg.sim.true_Y.t).norm();
+  c.result.X = file->X;
+  c.result.Y = file->Y;
+  c.ok = r.interlock_violations == 0;
+  if (!c.ok) c.error = "interlock violations during calibration";
+  return c;
+}
+
+void print_calibration(const CalibSummary& c) {
+  if (!c.ok) {
+    std::printf("ovicut sim --calibrate: %s\n", c.error.c_str());
+    return;
+  }
+  const auto& r = c.result;
+  std::printf(
+      "ovicut sim --calibrate: calibration mode: %zu samples, %zu used, %zu outliers; rms residual %.4f deg, "
+      "%.4f mm; solved in %lld us; wrote %s\n",
+      r.samples_total, r.samples_used, r.outliers, r.rms_rot_deg, r.rms_mm, static_cast<long long>(r.solve_time_us),
+      c.file.c_str());
+  std::printf("  against the simulator's truth: X %.4f deg, %.3f mm; Y %.4f deg, %.3f mm; interlock violations %llu\n",
+              c.err_X_deg, c.err_X_mm, c.err_Y_deg, c.err_Y_mm,
+              static_cast<unsigned long long>(c.interlock_violations));
+}
+
+std::string report_json(const SimRunResult& r, const CalibSummary& cal) {
   nlohmann::json j;
+  if (cal.ran) {
+    j["calibration"] = {
+        {"ok", cal.ok},
+        {"file", cal.file},
+        {"samples", cal.result.samples_total},
+        {"samples_used", cal.result.samples_used},
+        {"outliers", cal.result.outliers},
+        {"residual_rms", {{"rotation_deg", cal.result.rms_rot_deg}, {"translation_mm", cal.result.rms_mm}}},
+        {"interlock_violations", cal.interlock_violations}};
+    if (!cal.ok) j["calibration"]["error"] = cal.error;
+  }
   j["carcasses"] = nlohmann::json::array();
   for (const auto& c : r.carcasses) {
     nlohmann::json a = nlohmann::json::array();
@@ -69,13 +158,10 @@ int run_sim(const config::CellConfig& cfg, const SimOptions& o) {
       std::cout << n << "  (injected in " << app::to_string(default_fault_phase(n)) << ")\n";
     return kExitOk;
   }
-  if (o.calibrate) {
-    // The simulator always calibrates from the calibration generator; the
-    // cell's own calibration mode (C1) is not built yet (issue 6).
-    std::cerr << "ovicut sim: --calibrate: the cell's calibration mode is not implemented yet (issue 6); "
-                 "without it ovicut sim calibrates from the calibration generator\n";
-    return kExitNotImplemented;
-  }
+  // Before anything is reserved: memory resident from the start, the same
+  // from carcass to carcass (app/core/realtime/memory_lock.hpp).
+  if (auto m = app::lock_process_memory(); !m)
+    std::fprintf(stderr, "ovicut sim: memory not locked: %s\n", m.error().c_str());
   SimRunOptions ro;
   ro.carcasses = static_cast<std::uint32_t>(o.carcasses);
   if (!o.fault.empty()) ro.faults.push_back(parse_fault(o.fault));
@@ -92,6 +178,23 @@ int run_sim(const config::CellConfig& cfg, const SimOptions& o) {
     ro.external_host = o.valve_terminal.substr(0, colon);
     ro.external_port = std::stoi(o.valve_terminal.substr(colon + 1));
     ro.realtime = true;
+  }
+  // --calibrate: the cell's calibration mode first, then production with its result.
+  CalibSummary calib;
+  if (o.calibrate) {
+    if (!ro.out_dir.empty()) std::filesystem::create_directories(ro.out_dir);
+    calib = run_calibration_mode(cfg, ro);
+    print_calibration(calib);
+    std::fflush(stdout);
+    if (!calib.ok) {
+      std::fprintf(stderr, "ovicut sim: --calibrate: %s\n", calib.error.c_str());
+      if (!o.report.empty()) {
+        if (auto w = app::write_file_atomically(o.report, report_json(SimRunResult{}, calib)); !w)
+          throw EnvironmentError("ovicut sim: " + w.error());
+      }
+      return kExitFailed;
+    }
+    ro.calibration = SimRunOptions::Calibration{calib.result.X, calib.result.Y};
   }
   SimCell sim(cfg, ro);
   const SimRunResult r = sim.run();
@@ -116,7 +219,7 @@ int run_sim(const config::CellConfig& cfg, const SimOptions& o) {
   for (const auto& v : r.violations) std::printf("  violation %s\n", v.c_str());
   std::printf("  plans, calib.json and the journal are in %s/\n", o.out_dir.c_str());
   if (!o.report.empty()) {
-    if (auto w = app::write_file_atomically(o.report, report_json(r)); !w)
+    if (auto w = app::write_file_atomically(o.report, report_json(r, calib)); !w)
       throw EnvironmentError("ovicut sim: " + w.error());
   }
   return r.ok ? kExitOk : kExitFailed;

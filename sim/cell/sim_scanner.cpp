@@ -1,5 +1,8 @@
 #include "sim/cell/sim_scanner.hpp"
 
+#include <cmath>
+
+#include "algo/calib/so3.hpp"
 #include "sim/robot/robot_simulator.hpp"
 
 namespace ovicut::sim {
@@ -11,7 +14,8 @@ SimScanner::SimScanner(const config::CellConfig& cfg, const hal::Clock& clock, c
       scan_robot_(scan_robot),
       cut_robot_(cut_robot),
       acquire_(acquire),
-      model_(cfg.scanner, cfg.sim) {
+      model_(cfg.scanner, cfg.sim),
+      rng_(cfg.sim.seed * 7 + 3) {
   thread_ = std::thread([this] { run(); });
 }
 
@@ -45,7 +49,18 @@ bool SimScanner::trigger_target() {
   if (state_.load() != static_cast<int>(hal::ScanState::Idle)) return false;
   // The target on the cutting robot's flange, seen from the scanner: B = S^-1 T.
   const Pose T_O2_T = cut_robot_.flange() * cfg_.sim.true_Z;
-  target_ = scanner_pose().inverse() * T_O2_T;
+  const Pose B = scanner_pose().inverse() * T_O2_T;
+  // Seen only inside the working range and the field of view.
+  const Vec3& p = B.t;
+  const auto& sc = cfg_.scanner;
+  target_seen_ = p.z() >= sc.range_min_mm && p.z() <= sc.range_max_mm &&
+                 std::abs(std::atan2(p.x(), p.z())) <= deg2rad(sc.fov_h_deg) / 2 &&
+                 std::abs(std::atan2(p.y(), p.z())) <= deg2rad(sc.fov_v_deg) / 2;
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double sr = deg2rad(cfg_.calibration.noise_rot_deg), st = cfg_.calibration.noise_mm;
+  const Vec3 w(sr * n(rng_), sr * n(rng_), sr * n(rng_));
+  const Vec3 v(st * n(rng_), st * n(rng_), st * n(rng_));
+  target_ = Pose{B.R * calib::so3_exp(w), B.t + v};
   target_job_ = true;
   due_ = clock_.now() + acquire_;
   state_.store(static_cast<int>(hal::ScanState::Busy));
@@ -56,7 +71,7 @@ hal::ScanState SimScanner::poll() {
   const auto s = static_cast<hal::ScanState>(state_.load());
   if (s != hal::ScanState::Busy) return s;
   if (rendering_.load() || clock_.now() < due_) return s;
-  const bool ok = target_job_ || (render_ok_.load() && !fail_next_);
+  const bool ok = target_job_ ? target_seen_ && !fail_next_ : (render_ok_.load() && !fail_next_);
   fail_next_ = false;
   state_.store(static_cast<int>(ok ? hal::ScanState::Ready : hal::ScanState::Failed));
   if (ok && !target_job_) ++scans_;

@@ -8,9 +8,16 @@
 // Rendering runs on its own thread (the cycle never waits on it); in
 // simulated time the harness calls wait() before advancing the clock so that
 // runs are deterministic. A scan takes `acquire` of simulated time.
+//
+// Calibration mode: trigger_target() measures the target on the cutting
+// robot's true flange, B = (A X)^-1 Y C Z with the true X, Y, Z of [sim],
+// with the calibration's pose-noise model ([calibration] noise_rot_deg,
+// noise_mm: B times exp of a rotation vector, translation off per axis).
+// A target outside the scanner's range or field of view is not seen: Failed.
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
+#include <random>
 #include <thread>
 
 #include "config/cell_config.hpp"
@@ -60,6 +67,8 @@ class SimScanner final : public hal::Scanner {
   Pose T_O2_S_;
   Pose target_;
   bool target_job_ = false;
+  bool target_seen_ = false;
+  std::mt19937_64 rng_;
   bool fail_next_ = false;
   hal::Nanos due_ = 0;
   std::uint64_t scans_ = 0;

@@ -22,6 +22,8 @@ RobotSimConfig RobotSimConfig::scanning(const config::CellConfig& c) {
   s.model = c.scan_robot;
   for (const auto& p : c.scan.poses) s.scan_poses.push_back(p.flange);
   s.calib_poses = c.calibration.scan_robot_poses;
+  s.calib_noise_mm = c.calibration.noise_mm;
+  s.calib_noise_deg = c.calibration.noise_rot_deg;
   s.default_joint_speed_rad_s = deg2rad(c.sim.robot_speed_deg_s);
   s.seed = c.sim.seed * 2 + 1;
   s.max_waypoints = static_cast<std::size_t>(c.capacity.max_waypoints_per_cut);
@@ -33,6 +35,8 @@ RobotSimConfig RobotSimConfig::cutting(const config::CellConfig& c) {
   s.link = c.cut_link;
   s.model = c.cut_robot;
   s.calib_poses = c.calibration.cut_robot_poses;
+  s.calib_noise_mm = c.calibration.noise_mm;
+  s.calib_noise_deg = c.calibration.noise_rot_deg;
   s.tool = c.cutter.tool;
   s.default_joint_speed_rad_s = deg2rad(c.sim.robot_speed_deg_s);
   s.seed = c.sim.seed * 2 + 2;
@@ -109,12 +113,14 @@ void RobotSimulator::send_status() {
 
 void RobotSimulator::send_pose() {
   Pose p = flange_;
-  if (cfg_.noise_mm > 0 || cfg_.noise_deg > 0) {
+  const double noise_mm = at_calib_pose_ ? cfg_.calib_noise_mm : cfg_.noise_mm;
+  const double noise_deg = at_calib_pose_ ? cfg_.calib_noise_deg : cfg_.noise_deg;
+  if (noise_mm > 0 || noise_deg > 0) {
     std::normal_distribution<double> n(0.0, 1.0);
     const Vec3 dt(n(rng_), n(rng_), n(rng_));
     const Vec3 dr(n(rng_), n(rng_), n(rng_));
-    p.t += dt * cfg_.noise_mm;
-    const Vec3 rv = dr * deg2rad(cfg_.noise_deg);
+    p.t += dt * noise_mm;
+    const Vec3 rv = dr * deg2rad(noise_deg);
     if (rv.norm() > 0) p.R = p.R * Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix();
   }
   const auto w = to_wire(p);
@@ -222,6 +228,7 @@ AckResult RobotSimulator::execute(RobotCommand cmd, std::int32_t arg) {
   if (!ctrl_alive_) return AckResult::NotReady;
   if (phase_ != Phase::Idle) return AckResult::Busy;
   if (fault_command_refused_) return AckResult::Refused;
+  at_calib_pose_ = cmd == RobotCommand::GoCalibPose;
   switch (cmd) {
     case RobotCommand::GoScanPose: {
       if (arg < 0 || static_cast<std::size_t>(arg) >= cfg_.scan_poses.size()) return AckResult::BadArgument;

@@ -45,6 +45,10 @@ struct RobotSimConfig {
   double default_joint_speed_rad_s = deg2rad(90);  // where model.joint_speed is 0
   double speed_scale = 1.0;                        // > 1: faster than the model
   double noise_mm = 0, noise_deg = 0;              // reported-pose noise (standard deviations)
+  // Reported-pose noise while standing at a calibration pose (GoCalibPose),
+  // instead of noise_mm/noise_deg: the calibration's pose-noise model
+  // (spec interfaces.md), from [calibration] noise_mm / noise_rot_deg.
+  double calib_noise_mm = 0, calib_noise_deg = 0;
   std::uint64_t seed = 1;
   std::size_t max_waypoints = 400;
   double safe_zone_tol_rad = deg2rad(0.5);  // |q - park| per axis for "in safe zone"
@@ -125,6 +129,7 @@ class RobotSimulator {
   std::uint8_t fault_ = 0;
   bool fault_heartbeat_stops_ = false, fault_command_refused_ = false, fault_stop_mid_path_ = false;
   std::uint8_t pose_seq_ = 0;
+  bool at_calib_pose_ = false;  // the last motion was a GoCalibPose
 
   // Path storage and the running path.
   std::vector<link::WireWaypoint> path_;  // reserved

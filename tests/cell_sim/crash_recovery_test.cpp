@@ -31,15 +31,14 @@ pid_t spawn(const std::string& out_dir, const std::string& report) {
   return pid;
 }
 
-// Killed in the middle of the scan: the tenth scan (cut_run is not reached
-// while every plan is refused, issue 5).
-bool journal_mid_scan(const std::string& path) {
-  std::size_t skipped = 0;
-  int scans = 0;
-  for (const auto& r : test::read_records(path, &skipped)) {
-    if (r.type == app::RecordType::Phase && std::string(r.text) == "scan_acquire") ++scans;
+// Killed in the middle of cutting: once the journal holds the third cut's
+// start.
+bool journal_mid_cut(const std::string& path) {
+  int cuts = 0;
+  for (const auto& r : test::read_records(path)) {
+    if (r.type == app::RecordType::Phase && std::string(r.text) == "cut_run") ++cuts;
   }
-  return scans >= 10;
+  return cuts >= 3;
 }
 
 }  // namespace
@@ -53,11 +52,11 @@ TEST(CrashRecovery, KilledMidCycleRestartsAbortedAndScansAgain) {
   bool cutting = false;
   for (int i = 0; i < 12000 && !cutting; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    cutting = std::filesystem::exists(journal) && journal_mid_scan(journal);
+    cutting = std::filesystem::exists(journal) && journal_mid_cut(journal);
     int st = 0;
     if (waitpid(first, &st, WNOHANG) == first) break;  // ended before we caught it
   }
-  ASSERT_TRUE(cutting) << "the first run never reached its tenth scan";
+  ASSERT_TRUE(cutting) << "the first run never reached its third cut";
   ASSERT_EQ(kill(first, SIGKILL), 0);
   int status = 0;
   ASSERT_EQ(waitpid(first, &status, 0), first);
@@ -83,8 +82,9 @@ TEST(CrashRecovery, KilledMidCycleRestartsAbortedAndScansAgain) {
     waitpid(second, &st2, 0);
   }
   ASSERT_TRUE(ended) << "the restarted run did not finish";
-  // It ends Held on the refused plan (exit 1) until issue 5 lands; not killed.
-  EXPECT_TRUE(WIFEXITED(st2)) << "the restarted run died";
+  // Cleared, scanned again, cut and released: the carcass completes.
+  ASSERT_TRUE(WIFEXITED(st2)) << "the restarted run died";
+  EXPECT_EQ(WEXITSTATUS(st2), 0) << "the restarted run did not complete its carcass";
 
   // What the restarted controller journaled, in order.
   const auto all = test::read_records(journal);
@@ -106,6 +106,10 @@ TEST(CrashRecovery, KilledMidCycleRestartsAbortedAndScansAgain) {
   EXPECT_TRUE(same_carcass) << "the carcass in the cell kept its id " << id;
   EXPECT_TRUE(scanned);
   EXPECT_FALSE(cut_before_scan) << "a cut ran before the new scan (I8)";
+  int cuts_after = 0;
+  for (std::size_t i = records_before; i < all.size(); ++i)
+    cuts_after += all[i].type == app::RecordType::CutDone && all[i].carcass_id == id ? 1 : 0;
+  EXPECT_EQ(cuts_after, 7) << "the rescanned carcass is cut in full";
   test::expect_complete_journal(
       std::vector<app::JournalRecord>(all.begin() + static_cast<long>(records_before), all.end()));
   std::filesystem::remove_all(dir);

@@ -39,17 +39,6 @@ Expectation expected(const std::string& f) {
   return {};
 }
 
-// Faults that cannot act once the cycle is past the point where they matter:
-// the carcass then completes normally (documented in docs/cell.md).
-// Faults whose effect only comes after planning: while every plan is refused
-// (issue 5) the run ends with PLAN_REJECTED before they act.
-bool acts_after_plan(const std::string& f, app::Phase p) {
-  // A clamp that sticks once closed shows it only when it is opened again.
-  if (f == "clamp_stuck" && p > app::Phase::Clamp) return true;
-  return f == "cutter_fault" || f == "cut_robot.stop_mid_path" || f == "cut_robot.command_refused" ||
-         f == "scan_robot.stop_mid_path" || f == "plan_rejected";
-}
-
 bool harmless(const std::string& f, app::Phase p) {
   using P = app::Phase;
   const bool after_cut = p == P::CutterPark || p == P::Sterilise || p == P::Unclamp;
@@ -61,8 +50,10 @@ bool harmless(const std::string& f, app::Phase p) {
   if (f == "cut_robot.stop_mid_path") return after_cut;
   if (f == "scan_robot.command_refused") return after_scan;  // no scanning-robot command left
   if (f == "scan_robot.fault_reported" || f == "scan_robot.heartbeat_stops") return false;
-  if (f == "carcass_absent") return p == P::Unclamp;  // the carcass leaves as it should
-  if (f == "pressure_loss") return p == P::Unclamp;   // the clamp is opening anyway
+  if (f == "cut_robot.command_refused") return p == P::Unclamp;  // the cutting robot is parked: no command left
+  if (f == "limit_switch_stuck") return p == P::Unclamp;         // the closed switch goes off anyway
+  if (f == "carcass_absent") return p == P::Unclamp;             // the carcass leaves as it should
+  if (f == "pressure_loss") return p == P::Unclamp;              // the clamp is opening anyway
   if (f == "both_switches_on") return false;
   return false;
 }
@@ -79,10 +70,8 @@ std::vector<Case> cases() {
     if (f != "calibration_expired") out.push_back({f, app::Phase::ScanMove});
   }
 #else
-  // Phases up to the scan. The later phases (plan, cut_run, sterilise,
-  // unclamp) join this list once the planner reaches every simulated carcass
-  // (issue 5: today every plan is refused as unreachable, so no cycle gets there).
-  const app::Phase phases[] = {app::Phase::Clamp, app::Phase::ScanMove};
+  const app::Phase phases[] = {app::Phase::Clamp,  app::Phase::ScanMove,  app::Phase::Plan,
+                               app::Phase::CutRun, app::Phase::Sterilise, app::Phase::Unclamp};
   for (const auto& f : cli::sim_fault_names()) {
     if (f == "calibration_expired") continue;  // not a plant fault: FaultMatrix.CalibrationExpired
     for (auto p : phases) out.push_back({f, p});
@@ -112,13 +101,7 @@ TEST_P(FaultMatrix, EndsDocumented) {
   for (int i = 0; i < k.alarm_count; ++i) raised.insert(app::to_string(k.alarms[static_cast<std::size_t>(i)]));
   std::string list;
   for (const auto& a : raised) list += a + " ";
-  if (acts_after_plan(c.fault, c.phase)) {
-    EXPECT_FALSE(k.completed);
-    EXPECT_TRUE(raised.count("PLAN_REJECTED") > 0 || raised.count("CUTTER_FAULT") > 0 ||
-                raised.count("ROBOT_COMMAND_FAILED") > 0 || raised.count("ROBOT_FAULT") > 0)
-        << "alarms: " << list;
-    EXPECT_EQ(r.end_state, "Held");
-  } else if (harmless(c.fault, c.phase)) {
+  if (harmless(c.fault, c.phase)) {
     EXPECT_TRUE(k.completed) << "alarms: " << list << "end " << r.end_state;
   } else {
     const Expectation e = expected(c.fault);

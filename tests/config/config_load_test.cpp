@@ -59,6 +59,23 @@ TEST(ConfigLoad, EmbeddedEqualsShippedFile) {
   EXPECT_EQ(a.name, b.name);
 }
 
+TEST(ConfigLoad, ScannerTransport) {
+  const auto sim = config::load_embedded_sim();
+  EXPECT_EQ(sim.scanner.transport, config::ScannerTransport::None);
+  const auto ex = config::load_file(std::string(OVICUT_SOURCE_DIR) + "/config/cell.example.toml");
+  EXPECT_EQ(ex.scanner.transport, config::ScannerTransport::Tcp);
+  EXPECT_EQ(ex.scanner.host, "192.168.10.20");
+  EXPECT_EQ(ex.scanner.port, 47300);
+  std::string text(config::embedded_sim_toml());
+  const std::string from = "address = \"127.0.0.1:47300\"";
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, from.size(), "address = \"[::1]:9\"");
+  const auto v6 = config::load_string(text, "t.toml");
+  EXPECT_EQ(v6.scanner.host, "::1");
+  EXPECT_EQ(v6.scanner.port, 9);
+}
+
 TEST(ConfigLoad, RpyConvention) {
   // rpy_deg = [roll, pitch, yaw] means R = Rz(yaw) Ry(pitch) Rx(roll).
   std::string text(config::embedded_sim_toml());

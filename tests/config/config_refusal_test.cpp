@@ -75,7 +75,15 @@ const std::vector<Case> kCases = {
      "out of range", 0, ""},
     {"scan pose twice", "area = 1\nindex = 2\n", "area = 1\nindex = 1\n", "scan.poses[1].index", "given twice", 1, ""},
     {"empty string", "model = \"ABB IRB 1600-10/1.45\"", "model = \"\"", "scan_robot.model", "is empty", 0, ""},
-    {"calibration poses mismatch", "cut_robot_poses_deg = []", "cut_robot_poses_deg = [[0, 0, 0, 0, 30, 0]]",
+    {"scanner transport unknown", "transport = \"none\"", "transport = \"usb\"", "scanner.transport",
+     "expected one of \"none\", \"tcp\"", 0, ""},
+    {"scanner address without port", "address = \"127.0.0.1:47300\"", "address = \"127.0.0.1\"", "scanner.address",
+     "not HOST:PORT", 0, ""},
+    {"scanner address port out of range", "address = \"127.0.0.1:47300\"", "address = \"127.0.0.1:70000\"",
+     "scanner.address", "port 1..65535", 0, ""},
+    {"scanner address missing", "address = \"127.0.0.1:47300\"\n", "", "scanner.address", "missing key", -1000,
+     "[scanner]"},
+    {"calibration poses mismatch", "cut_robot_poses_deg = [\n", "cut_robot_poses_deg = [\n  [0, 0, 0, 0, 30, 0],\n",
      "calibration.cut_robot_poses_deg", "one cutting-robot pose per", 0, ""},
 };
 

@@ -10,3 +10,23 @@ ovicut_test(plan_sim_test
   SOURCES plan_sim_test.cpp
   LINKS ovicut_app ovicut_sim
   LABELS sim)
+
+# Reachability with the shipped cell over random carcasses.
+ovicut_test(plan_reach_test
+  SOURCES plan_reach_test.cpp
+  LINKS ovicut_app ovicut_sim
+  LABELS sim)
+
+# The RAPID module of a reach-checked plan, read back.
+ovicut_test(plan_rapid_test
+  SOURCES plan_rapid_test.cpp
+  LINKS ovicut_app ovicut_sim
+  LABELS sim)
+
+# `ovicut plan` end to end: the program run on a simulated scan folder.
+ovicut_test(plan_cli_test
+  SOURCES plan_cli_test.cpp
+  LINKS ovicut_app ovicut_sim nlohmann_json::nlohmann_json
+  LABELS sim)
+target_compile_definitions(plan_cli_test PRIVATE OVICUT_BINARY="$<TARGET_FILE:ovicut>")
+add_dependencies(plan_cli_test ovicut)

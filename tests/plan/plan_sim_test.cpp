@@ -14,8 +14,13 @@
 namespace ovicut {
 namespace {
 
-// 50 carcasses in 5 batches (one ctest entry each, to keep each under a minute).
+// 50 carcasses in 5 batches (one ctest entry each, to keep each under a
+// minute); under the sanitizers, which run the same code 3-5x slower, 10.
+#ifdef OVICUT_SANITIZED
+constexpr int kBatches = 5, kPerBatch = 2;
+#else
 constexpr int kBatches = 5, kPerBatch = 10;
+#endif
 
 struct Stats {
   double lm = 0, plane = 0, surf = 0;
@@ -31,17 +36,17 @@ void check_plan(const config::CellConfig& cfg, const sim::CarcassModel& carcass,
                 L.foreleg_tip[0].z() - t.foreleg_tip[0].z(), L.foreleg_tip[1].z() - t.foreleg_tip[1].z(),
                 L.centre.x() - t.centre.x(), L.centre.y() - t.centre.y());
   EXPECT_NEAR(L.z_neck, t.z_neck, 2.0);
-  // z_foreleg: the sim's truth takes each tip on the end sphere's equator,
-  // which the scanners see only at grazing angles; its own visible_truth()
-  // differs from it by up to ~2 mm, the filtered cloud by up to ~5 mm (a tip by up to ~10 mm).
-  EXPECT_NEAR(L.z_foreleg, t.z_foreleg, 5.0);
+  // z_foreleg: each tip from the sphere fitted round the farthest sample
+  // (landmarks.cpp), so the sparse grazing band the scans see of the limb's
+  // end does not pull it (the raw farthest sample was up to 3.3 mm off).
+  EXPECT_NEAR(L.z_foreleg, t.z_foreleg, 2.0);
   EXPECT_NEAR(L.z_hindleg, t.z_hindleg, 2.0);
   // centre line: the truth integrates the body surface with normals up to
   // 120 deg from +x, more than the scans see; the cloud's lies ~10 mm toward the back.
   EXPECT_NEAR(L.centre.x(), t.centre.x(), 20.0);
   EXPECT_NEAR(L.centre.y(), t.centre.y(), 8.0);
   for (int s = 0; s < 2; ++s) {
-    EXPECT_NEAR(L.foreleg_tip[static_cast<std::size_t>(s)].z(), t.foreleg_tip[static_cast<std::size_t>(s)].z(), 10.0)
+    EXPECT_NEAR(L.foreleg_tip[static_cast<std::size_t>(s)].z(), t.foreleg_tip[static_cast<std::size_t>(s)].z(), 3.0)
         << "tip " << s;
   }
   st.lm = std::max(
@@ -51,8 +56,7 @@ void check_plan(const config::CellConfig& cfg, const sim::CarcassModel& carcass,
   const double s = cfg.cutting.waypoint_spacing_mm;
   for (std::size_t k = 0; k < 6; ++k) {
     const plan::Cut& c = p.cuts[static_cast<std::size_t>(ids[k] - 1)];
-    EXPECT_NEAR(c.plane_point.z(), zt[k], k == 0 ? 2.0 : 3.5)
-        << "cut " << ids[k];  // cuts 3..7 inherit z_foreleg's error
+    EXPECT_NEAR(c.plane_point.z(), zt[k], 2.0) << "cut " << ids[k];
     st.plane = std::max(st.plane, std::abs(c.plane_point.z() - zt[k]));
     ASSERT_GE(c.waypoints.size(), 5u) << "cut " << c.id;
     // low-y end to high-y end, parts in turn, spaced as configured

@@ -7,8 +7,16 @@ std::atomic<bool> g_armed{false};
 std::atomic<std::size_t> g_count{0};
 std::atomic<std::size_t> g_bytes{0};
 thread_local bool t_armed = false;
+}  // namespace
+
+// Called on every counted allocation: a place for a debugger's breakpoint
+// (gdb -ex 'break ovicut_alloc_counted') to show who allocated.
+extern "C" __attribute__((noinline)) void ovicut_alloc_counted(std::size_t n) { asm volatile("" : : "r"(n)); }
+
+namespace {
 [[maybe_unused]] void note(std::size_t n) {
   if (g_armed.load(std::memory_order_relaxed) || t_armed) {
+    ovicut_alloc_counted(n);
     g_count.fetch_add(1, std::memory_order_relaxed);
     g_bytes.fetch_add(n, std::memory_order_relaxed);
   }

@@ -11,7 +11,10 @@ namespace ovicut::cli {
 // Terminal progress and the report's carcass list.
 class ReportObserver final : public app::CellObserver {
  public:
-  explicit ReportObserver(bool progress) : progress_(progress) {}
+  // Room for the report's carcasses is reserved here: on_carcass_end runs on
+  // the control cycle's thread, which must not allocate (an abandoned carcass
+  // after a restart or a fault may add a few to the planned count).
+  ReportObserver(bool progress, std::size_t carcasses) : progress_(progress) { results.reserve(carcasses + 8); }
   void on_state(app::State, app::State to, hal::Nanos now) override {
     if (progress_) std::fprintf(stderr, "[%8.2fs] state %s\n", hal::ns_to_s(now - t0), app::to_string(to));
   }

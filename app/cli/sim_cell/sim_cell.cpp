@@ -55,7 +55,7 @@ struct SimCell::Impl {
   std::uint32_t recover_next_id = 0;
   Pose X, Y;
 
-  Impl(const config::CellConfig& c, const SimRunOptions& o) : cfg(c), opt(o), report(o.progress) {}
+  Impl(const config::CellConfig& c, const SimRunOptions& o) : cfg(c), opt(o), report(o.progress, o.carcasses) {}
 
   template <typename F>
   auto with_model(F&& f) {
@@ -130,7 +130,13 @@ struct SimCell::Impl {
     scan_robot = std::make_unique<sim::RobotSimulator>(scfg, can.endpoint(2));
     cut_robot = std::make_unique<sim::RobotSimulator>(ccfg, can.endpoint(3));
     scanner = std::make_unique<sim::SimScanner>(cfg, clock, *scan_robot, *cut_robot);
-    calibrate();
+    // Calibration (issue 6): given, or the cell's own calibration mode, or the generator's.
+    if (opt.calibration) {
+      X = opt.calibration->X;
+      Y = opt.calibration->Y;
+    } else if (!opt.calibrate) {
+      calibrate();
+    }
     std::optional<app::JournalRecovery> recovered;
     if (!opt.journal.empty()) {
       // Like the real controller: a journal left by a crash tells which
@@ -153,6 +159,10 @@ struct SimCell::Impl {
     app::CellOptions co;
     co.carcass_limit = opt.carcasses;
     co.ignore_carcass_release = opt.valve_terminal == SimValveTerminal::External;
+    co.calibrate = opt.calibrate;  // calibration mode (issue 6)
+    co.calibration_file = !opt.calibration_file.empty() ? opt.calibration_file
+                          : opt.out_dir.empty()         ? std::string()
+                                                        : opt.out_dir + "/calib.json";
     app::CellObserver& obs = jobs ? static_cast<app::CellObserver&>(*jobs) : report;
     cell = std::make_unique<app::Cell>(cfg, *vt, can.endpoint(0), can.endpoint(1), *scanner, *planner, obs, co);
     bool expired = false;
@@ -170,7 +180,14 @@ struct SimCell::Impl {
       cell->set_next_carcass_id(recover_next_id);
     }
     injected.assign(opt.faults.size(), false);
-    present_next();
+    if (opt.calibrate && opt.carcasses == 0 && (local_model || server)) {
+      with_model([&](sim::ValveTerminalModel& m) {  // calibration mode: an empty hook (issue 6)
+        m.set_carcass_present(false);
+        return 0;
+      });
+    } else {
+      present_next();
+    }
   }
 
   void present_next() {
@@ -202,9 +219,10 @@ struct SimCell::Impl {
     } else if (name == "scan_failed") {
       scanner->set_fail_next(true);
     } else if (name == "plan_rejected") {
-      // A carcass far outside the size envelope: the planner must refuse it.
+      // A lamb far below the size envelope (cutting-scheme.md: 0.8 to 1.5 m
+      // tall), seen whole by the scans: the planner must refuse it.
       sim::CarcassParams p = carcass->params();
-      p.height_mm *= 1.8;
+      p.height_mm *= 0.5;
       carcass.emplace(p);
       scanner->set_carcass(&*carcass);
     }
@@ -221,8 +239,11 @@ struct SimCell::Impl {
     cut_robot->step(now);
     can.step(now);
     scanner->wait();  // lockstep with the render thread
+    // with the calibration solver (issue 6)
+    if (cell) cell->calibration_run().wait_solver();
     // and with the planner: simulated time does not run on while it works
-    for (int i = 0; i < 20000 && planner && planner->poll() == app::PlanStatus::Busy; ++i) {
+    // (bounded at 60 s of wall time: a loaded machine may take seconds)
+    for (int i = 0; i < 300000 && planner && planner->poll() == app::PlanStatus::Busy; ++i) {
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
   }
@@ -271,6 +292,8 @@ SimRunResult SimCell::run() {
   const hal::Nanos limit = static_cast<hal::Nanos>(s.opt.max_sim_s_per_carcass * 1e9) *
                            static_cast<hal::Nanos>(std::max<std::uint32_t>(1, s.opt.carcasses));
   bool started = false, stop_sent = false;
+  hal::Nanos rest_since = -1;
+  constexpr hal::Nanos kSettle = hal::ms_to_ns(1000);
   std::uint32_t fault_carcass_seen = 0;
   if (measure_steps) res.step_compute_us.reserve(static_cast<std::size_t>(limit / s.period) + 1);
   for (std::uint64_t n = 0;; ++n) {
@@ -305,6 +328,7 @@ SimRunResult SimCell::run() {
         v.cut = s.cut_robot.get();
         v.min_clamp_kpa = s.cfg.valve_terminal.min_clamp_pressure_kpa;
         v.min_supply_kpa = s.cfg.valve_terminal.min_supply_pressure_kpa;
+        v.calibration = s.cell->calibrating();  // C1 instead of I2/I3 (issue 6)
         s.monitor.step(now, v);
         return 0;
       });
@@ -327,9 +351,17 @@ SimRunResult SimCell::run() {
       stop_sent = true;
     } else if (st == app::State::Held || st == app::State::Aborted || st == app::State::Stopped ||
                st == app::State::Complete) {
-      if (st != app::State::Complete) s.cell->abandon_carcass(now);
-      res.ended_held = st == app::State::Held;
-      break;
+      // A resting state ends the run once it has lasted kSettle: a Hold on a
+      // refused motion may be followed by the alarm that caused it (a
+      // debounced E-stop aborts a Held cell).
+      if (rest_since < 0) rest_since = now;
+      if (st == app::State::Aborted || st == app::State::Complete || now - rest_since >= kSettle) {
+        if (st != app::State::Complete) s.cell->abandon_carcass(now);
+        res.ended_held = st == app::State::Held;
+        break;
+      }
+    } else {
+      rest_since = -1;
     }
     if (now - s.t0 > limit) {
       s.cell->abandon_carcass(now);

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,19 @@ struct SimRunOptions {
   // (tests: the allocation counter).
   void (*before_cycle)() = nullptr;
   void (*after_cycle)() = nullptr;
+  // Calibration mode (issue 6): the cell's first Start runs its calibration
+  // (C1) instead of production and the run ends when the cell is Complete.
+  // The hook is empty when carcasses is 0; a carcass hangs there otherwise
+  // (the calibration must then be refused). calib.json goes to
+  // calibration_file ("": out_dir/calib.json; neither: [calibration] file).
+  bool calibrate = false;
+  std::string calibration_file;
+  // Production with this calibration (e.g. from the cell's calibration mode)
+  // instead of one from the calibration sample generator.
+  struct Calibration {
+    Pose X, Y;
+  };
+  std::optional<Calibration> calibration;
 };
 
 struct SimRunResult {

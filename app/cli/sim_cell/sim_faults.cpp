@@ -33,7 +33,7 @@ app::Phase default_fault_phase(const std::string& n) {
   if (n == "both_switches_on" || n == "supply_loss" || n == "slow_responses" || n == "scan_failed")
     return Phase::ScanMove;
   if (n == "carcass_absent" || n == "guard_open") return Phase::ScanSettle;
-  if (n == "plan_rejected") return Phase::ScanPark;
+  if (n == "plan_rejected") return Phase::Clamp;  // before the first scan
   if (n.rfind("scan_robot.", 0) == 0) return Phase::ScanMove;
   return Phase::CutRun;  // pressure_loss, connection_drop, estop, cutter_fault, cut_robot.*
 }

@@ -16,7 +16,10 @@ Cell::Cell(const config::CellConfig& cfg, drivers::ValveTerminal& vt, hal::CanBu
       safety_(cfg.safety),
       scan_link_(cfg.scan_link, scan_bus, *this, 4),
       cut_link_(cfg.cut_link, cut_bus, *this, static_cast<std::size_t>(cfg.capacity.max_waypoints_per_cut) + 64),
-      next_id_(static_cast<std::uint32_t>(cfg.carcass_id.first)) {
+      next_id_(static_cast<std::uint32_t>(cfg.carcass_id.first)),
+      // Calibration mode (cell_calibration.cpp).
+      calib_run_(cfg, opt.calibration_file.empty() ? cfg.calibration.file : opt.calibration_file, opt.motion_timeout),
+      calib_requested_(opt.calibrate) {
   const std::size_t n = cfg.scan.poses.size();
   scans_.resize(n);
   for (auto& s : scans_) s.reserve(static_cast<std::size_t>(cfg.capacity.max_points_per_scan));
@@ -72,7 +75,7 @@ void Cell::read_inputs(hal::Nanos now) {
   const auto& ss = scan_link_.status();
   const auto& cs = cut_link_.status();
   InterlockInputs i;
-  i.mode = Mode::Production;
+  i.mode = calib_mode_ ? Mode::Calibration : Mode::Production;  // C1 instead of I2/I3
   i.terminal_ok = !safety_.terminal_lost();
   i.estop_ok = !safety_.terminal_lost() && safety_.estop() == drivers::SignalState::Healthy && vt_in_.estop_ok;
   i.guard_ok = !safety_.terminal_lost() && safety_.guard() == drivers::SignalState::Healthy && vt_in_.guard_ok;
@@ -120,7 +123,8 @@ void Cell::stop_motion() {
 void Cell::apply_reaction(Reaction r) {
   if (r == Reaction::Warn) return;
   stop_motion();
-  const Command c = r == Reaction::Abort ? Command::Abort : (r == Reaction::Stop ? Command::Stop : Command::Hold);
+  Command c = r == Reaction::Abort ? Command::Abort : (r == Reaction::Stop ? Command::Stop : Command::Hold);
+  if (calib_mode_ && c == Command::Hold) c = Command::Stop;  // a calibration is never resumed: it stops
   if (auto next = after_command(state_, c)) {
     enter(*next, now_);
   } else if (c == Command::Hold && (state_ == State::Starting || state_ == State::Resetting)) {
@@ -184,6 +188,7 @@ void Cell::enter(State s, hal::Nanos now) {
   state_ = s;
   state_start_ = now;
   command_sent_ = false;
+  if (s != State::Execute && calib_mode_) end_calibration_mode();
   obs_.on_state(from, s, now);
   switch (s) {
     case State::Holding:
@@ -198,7 +203,7 @@ void Cell::enter(State s, hal::Nanos now) {
       if (from == State::Unholding) {
         set_phase(Phase::Recover, now);
       } else if (from == State::Starting || from == State::Unsuspending) {
-        if (!in_carcass_) set_phase(Phase::WaitCarcass, now);
+        if (!in_carcass_ && !calib_mode_) set_phase(Phase::WaitCarcass, now);
       }
       break;
     default:
@@ -216,7 +221,11 @@ bool Cell::robots_still() const {
 void Cell::step_state(hal::Nanos now) {
   switch (state_) {
     case State::Execute:
-      step_cycle(now);
+      if (calib_mode_) {
+        step_calibration(now);
+      } else {
+        step_cycle(now);
+      }
       break;
     case State::Holding:
     case State::Stopping:
@@ -251,6 +260,10 @@ void Cell::step_state(hal::Nanos now) {
       break;
     }
     case State::Starting:
+      if (calib_requested_) {
+        start_calibration(now);
+        break;
+      }
       if (!calibration_ok()) {
         raise(AlarmCode::CalibrationInvalid, now);
         break;

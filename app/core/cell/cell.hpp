@@ -16,8 +16,10 @@
 // status publisher are lock-free queues).
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "app/core/calibration/calibration_run.hpp"
 #include "app/core/cell/alarms.hpp"
 #include "app/core/cell/interlocks.hpp"
 #include "app/core/cell/packml.hpp"
@@ -62,6 +64,10 @@ struct CellOptions {
   bool ignore_carcass_release = false;
   // A robot motion not finished within this raises ROBOT_COMMAND_FAILED.
   hal::Nanos motion_timeout = hal::ms_to_ns(60'000);
+  // Calibration mode (cell_calibration.cpp): the first Start runs it instead
+  // of production; where it saves calib.json ("": [calibration] file).
+  bool calibrate = false;
+  std::string calibration_file;
 };
 
 class Cell final : public drivers::CommandGate {
@@ -81,6 +87,17 @@ class Cell final : public drivers::CommandGate {
   void recover_unknown_carcass(std::uint32_t carcass_id);
   // The counter resumes after the journal's last carcass.
   void set_next_carcass_id(std::uint32_t id) { next_id_ = id; }
+
+  // Calibration mode (cell_calibration.cpp): the next Start runs the
+  // calibration (C1 instead of I2/I3) instead of production, then the cell
+  // completes; false in states other than Stopped, Idle, Complete.
+  bool request_calibration(const char** why = nullptr);
+  [[nodiscard]] bool calibration_requested() const { return calib_requested_; }
+  // In calibration mode: from its Start until the cell leaves Execute.
+  [[nodiscard]] bool calibrating() const { return calib_mode_; }
+  [[nodiscard]] const CalibrationRun& calibration_run() const { return calib_run_; }
+  // Calibrations this cell has completed (saved and taken into use).
+  [[nodiscard]] std::uint32_t calibrations_done() const { return calibrations_done_; }
 
   [[nodiscard]] State state() const { return state_; }
   [[nodiscard]] Phase phase() const { return phase_; }
@@ -124,6 +141,10 @@ class Cell final : public drivers::CommandGate {
   void start_carcass(hal::Nanos now);
   void end_carcass(bool completed, hal::Nanos now);
   bool calibration_ok() const { return calib_valid_; }
+  // cell_calibration.cpp
+  void start_calibration(hal::Nanos now);
+  void step_calibration(hal::Nanos now);
+  void end_calibration_mode();
 
   const config::CellConfig& cfg_;
   CellOptions opt_;
@@ -164,6 +185,10 @@ class Cell final : public drivers::CommandGate {
   std::vector<cloud::PointCloud> scans_;  // reserved at construction
   std::vector<Pose> flange_;
   CarcassResult result_{};
+  CalibrationRun calib_run_;  // after the links and the scanner it uses
+  bool calib_requested_ = false;
+  bool calib_mode_ = false;  // the interlock table's Mode::Calibration
+  std::uint32_t calibrations_done_ = 0;
 };
 
 }  // namespace ovicut::app

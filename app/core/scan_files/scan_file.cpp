@@ -16,7 +16,9 @@ void ScanReader::reserve(std::size_t max_points) {
   bytes_.reserve(max_points * 16 + 4096);
 }
 
-Expected<std::size_t, FileError> read_file_bytes(const std::string& path, std::vector<char>& buf) {
+namespace {
+template <typename Buf>
+Expected<std::size_t, FileError> read_into(const std::string& path, Buf& buf) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return unexpected(FileError{path + ": cannot open: " + std::strerror(errno)});
   struct stat st {};
@@ -38,6 +40,15 @@ Expected<std::size_t, FileError> read_file_bytes(const std::string& path, std::v
   }
   ::close(fd);
   return size;
+}
+}  // namespace
+
+Expected<std::size_t, FileError> read_file_bytes(const std::string& path, std::vector<char>& buf) {
+  return read_into(path, buf);
+}
+Expected<std::size_t, FileError> read_file_bytes(const std::string& path,
+                                                 std::vector<char, cloud::HugePageAllocator<char>>& buf) {
+  return read_into(path, buf);
 }
 
 Expected<std::size_t, FileError> ScanReader::read(const std::string& path, const std::string& shown) {

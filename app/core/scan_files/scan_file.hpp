@@ -15,7 +15,8 @@
 // ScanReader owns its buffers: reserve() sizes them for the capacity; a file
 // is read with one read() into the byte buffer (which grows only if a file
 // is larger than any before: bounded by the file sizes, the same from
-// carcass to carcass) and parsed into the reserved cloud.
+// carcass to carcass) and parsed into the reserved cloud. Both buffers are
+// huge-page mappings (algo/cloud/huge_alloc.hpp).
 #include <cstddef>
 #include <span>
 #include <string>
@@ -41,12 +42,15 @@ class ScanReader {
   [[nodiscard]] std::span<const cloud::Point> cloud() const { return cloud_.points(); }
 
  private:
-  std::vector<char> bytes_;
+  using Bytes = std::vector<char, cloud::HugePageAllocator<char>>;
+  Bytes bytes_;
   cloud::PointCloud cloud_;
   std::size_t max_points_ = 0;
 };
 
 // Reads a whole file into buf (resized to the file's size). Error text names the file.
 Expected<std::size_t, FileError> read_file_bytes(const std::string& path, std::vector<char>& buf);
+Expected<std::size_t, FileError> read_file_bytes(const std::string& path,
+                                                 std::vector<char, cloud::HugePageAllocator<char>>& buf);
 
 }  // namespace ovicut::app
