@@ -82,6 +82,9 @@ int run(int argc, char** argv) {
 
   RunOptions run_opts;
   CLI::App* c_run = add_command(app, "run", "run the real cell", config_path);
+  c_run->add_flag("--calibrate", run_opts.calibrate,
+                  "the first Start runs the calibration mode (no carcass on the hook, cutter off), saves "
+                  "[calibration] file, then the cell cuts with it");
 
   SimValveTerminalOptions vt;
   CLI::App* c_vt = add_command(app, "sim-valve-terminal",

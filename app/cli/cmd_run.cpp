@@ -89,7 +89,7 @@ std::unique_ptr<hal::CanBus> open_link(const config::RobotLinkConfig& l, const h
 
 }  // namespace
 
-int run_run(const config::CellConfig& cfg, const RunOptions&) {
+int run_run(const config::CellConfig& cfg, const RunOptions& o) {
   // Before anything is reserved: no page fault in the control cycle.
   if (auto m = app::lock_process_memory(); !m)
     std::fprintf(stderr, "ovicut run: warning: memory not locked: %s\n", m.error().c_str());
@@ -124,7 +124,9 @@ int run_run(const config::CellConfig& cfg, const RunOptions&) {
   if (!journal.open(&err)) throw EnvironmentError("ovicut run: journal: " + err);
   NullObserver none;
   app::JournalObserver obs(journal, &none);
-  app::Cell cell(cfg, vt, *scan_bus, *cut_bus, *scanner, planner, obs);
+  app::CellOptions co;
+  co.calibrate = o.calibrate;  // saved to [calibration] file, taken into use when valid
+  app::Cell cell(cfg, vt, *scan_bus, *cut_bus, *scanner, planner, obs, co);
   cell.set_calibration(X, Y, calib_ok);
   if (recovered->carcass_in_cell)
     cell.recover_unknown_carcass(recovered->carcass_id);

@@ -41,7 +41,9 @@ struct SimOptions {
 };
 int run_sim(const config::CellConfig& cfg, const SimOptions& o);
 
-struct RunOptions {};
+struct RunOptions {
+  bool calibrate = false;  // the first Start runs the calibration mode (C1), then production
+};
 int run_run(const config::CellConfig& cfg, const RunOptions& o);
 
 struct SimValveTerminalOptions {
