@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <map>
 #include <memory>
-#include <regex>
 #include <sstream>
 
 #include "algo/kinematics/opw.hpp"
@@ -24,20 +23,23 @@ struct Target {
 };
 
 std::map<std::string, Target> read_targets(const std::string& text) {
-  static const std::regex re(
-      R"(CONST robtarget (\w+) := \[\[([-\d.]+),([-\d.]+),([-\d.]+)\],\[([-\d.]+),([-\d.]+),([-\d.]+),([-\d.]+)\],)"
-      R"(\[(-?\d+),(-?\d+),(-?\d+),(-?\d+)\],\[9E9,9E9,9E9,9E9,9E9,9E9\]\];)");
   std::map<std::string, Target> out;
   std::istringstream in(text);
   std::string line;
   while (std::getline(in, line)) {
-    std::smatch m;
-    if (!std::regex_search(line, m, re)) continue;
+    char name[64];
+    double v[7];
+    int cf[4];
+    const int got = std::sscanf(line.c_str(),
+                                " CONST robtarget %63s := [[%lf,%lf,%lf],[%lf,%lf,%lf,%lf],[%d,%d,%d,%d],"
+                                "[9E9,9E9,9E9,9E9,9E9,9E9]];",
+                                name, &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &cf[0], &cf[1], &cf[2], &cf[3]);
+    if (got != 12) continue;
     Target t;
-    t.p = Vec3(std::stod(m[2]), std::stod(m[3]), std::stod(m[4]));
-    t.q = Quat(std::stod(m[5]), std::stod(m[6]), std::stod(m[7]), std::stod(m[8]));
-    for (int i = 0; i < 4; ++i) t.cf[static_cast<std::size_t>(i)] = std::stoi(m[static_cast<std::size_t>(9 + i)]);
-    out[m[1]] = t;
+    t.p = Vec3(v[0], v[1], v[2]);
+    t.q = Quat(v[3], v[4], v[5], v[6]);
+    for (std::size_t i = 0; i < 4; ++i) t.cf[i] = cf[i];
+    out[name] = t;
   }
   return out;
 }
