@@ -1,6 +1,8 @@
 #include "config/loader.hpp"
 
+#include <cstdio>
 #include <fstream>
+#include <tuple>
 #include <sstream>
 
 #include "config/load_sections.hpp"
@@ -45,6 +47,23 @@ CellConfig load_string(std::string_view text, const std::string& source) {
     Section cal = s.table("calibration");
     cal.fail("scan_robot_poses_deg", "has more poses than capacity.max_calibration_samples (expected at most " +
                                          std::to_string(c.capacity.max_calibration_samples) + ")");
+  }
+  // Calibration poses the robot cannot take would stop calibration mode halfway.
+  for (const auto& [key, poses, robot] :
+       {std::tuple{"scan_robot_poses_deg", &c.calibration.scan_robot_poses, &c.scan_robot},
+        std::tuple{"cut_robot_poses_deg", &c.calibration.cut_robot_poses, &c.cut_robot}}) {
+    for (std::size_t i = 0; i < poses->size(); ++i) {
+      for (std::size_t a = 0; a < 6; ++a) {
+        const double q = (*poses)[i][a], lo = robot->limits.min[a], hi = robot->limits.max[a];
+        if (q >= lo && q <= hi) continue;
+        Section cal = s.table("calibration");
+        char buf[200];
+        std::snprintf(buf, sizeof buf,
+                      "row %zu: axis %zu at %.3f deg is outside the joint limits (expected %.1f..%.1f deg)", i + 1,
+                      a + 1, rad2deg(q), rad2deg(lo), rad2deg(hi));
+        cal.fail_element(key, i, buf);
+      }
+    }
   }
   if (c.scan_link.transport == c.cut_link.transport && c.scan_link.transport == LinkTransport::Can &&
       c.scan_link.can_interface == c.cut_link.can_interface && c.scan_link.node_id == c.cut_link.node_id &&

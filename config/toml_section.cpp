@@ -53,6 +53,13 @@ void Section::fail_at(const toml::node* at, std::string_view key, const std::str
 
 void Section::fail(std::string_view key, const std::string& what) const { fail_at(table_->get(key), key, what); }
 
+void Section::fail_element(std::string_view key, std::size_t index, const std::string& what) const {
+  const toml::node* n = table_->get(key);
+  const toml::array* a = n != nullptr ? n->as_array() : nullptr;
+  const toml::node* e = a != nullptr && index < a->size() ? a->get(index) : nullptr;
+  fail_at(e != nullptr ? e : n, key, what);
+}
+
 bool Section::has(std::string_view key) const { return table_->get(key) != nullptr; }
 
 const toml::node& Section::node(std::string_view key) {

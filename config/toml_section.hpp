@@ -63,6 +63,8 @@ class Section {
   // Throws ConfigError for `key` of this section at the key's line (or the
   // table's line when the key is absent).
   [[noreturn]] void fail(std::string_view key, const std::string& what) const;
+  // The same at the line of element `index` of the array `key`.
+  [[noreturn]] void fail_element(std::string_view key, std::size_t index, const std::string& what) const;
   [[nodiscard]] const std::string& path() const { return path_; }
 
  private:

@@ -18,22 +18,7 @@ runs=${RUNS:-20}
 data=${BENCH_DATA:-$root/build/bench/plan-data}
 build=$root/build/bench
 
-bash scripts/setup.sh build
-pkgs=(libpcl-dev hyperfine time)
-missing=()
-for p in "${pkgs[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  if [ "$(id -u)" != 0 ]; then
-    echo "bench-plan: need root to install: ${missing[*]}" >&2
-    exit 1
-  fi
-  echo "bench-plan: installing ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+bash scripts/setup.sh bench
 
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j2 --target ovicut bench_plan bench_plan_gen

@@ -31,6 +31,17 @@ for layer in "${!allowed[@]}"; do
       for prefix in ${allowed[$layer]}; do
         [[ "$target" == "$prefix"/* ]] && ok=1
       done
+      # Only the simulator's commands may reach into sim/: `ovicut run`
+      # and the rest of the command line are the controller of a real cell.
+      if [ "$layer" = app/cli ] && [[ "$target" == sim/* ]]; then
+        case "$file" in
+          app/cli/cmd_sim*|app/cli/sim_cell/*) ;;
+          *)
+            echo "$file:$lineno: only the simulator's commands (app/cli/cmd_sim*, app/cli/sim_cell/) may include \"$target\""
+            violations=$((violations + 1))
+            continue ;;
+        esac
+      fi
       if [ "$ok" = 0 ]; then
         echo "$file:$lineno: layer '$layer' must not include \"$target\" (allowed: ${allowed[$layer]})"
         violations=$((violations + 1))

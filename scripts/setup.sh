@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what ovicut needs from Debian 12 packages, idempotently.
-# Usage: setup.sh [build|test]   (test adds the test tools: mbpoll, qemu, ...)
+# Usage: setup.sh [build|test|bench]   (test adds the test tools: mbpoll, qemu, ...;
+#        bench the benchmark-only ones: PCL, hyperfine, time)
 set -euo pipefail
 what=${1:-build}
 
@@ -11,9 +12,17 @@ build_pkgs=(build-essential cmake ninja-build pkg-config git
 # qemu/busybox/cpio: the kernel CAN tests in a Debian kernel under qemu;
 # clang-format: the format check (tests/format).
 test_pkgs=(mbpoll qemu-system-x86 busybox-static cpio kmod xz-utils zstd clang-format)
+# The plan benchmark (scripts/bench-plan.sh): PCL side by side, process
+# start with hyperfine, peak RSS with /usr/bin/time. Never needed to build.
+bench_pkgs=(libpcl-dev hyperfine time)
 
 pkgs=("${build_pkgs[@]}")
-[ "$what" = test ] && pkgs+=("${test_pkgs[@]}")
+case "$what" in
+  build) ;;
+  test) pkgs+=("${test_pkgs[@]}") ;;
+  bench) pkgs+=("${bench_pkgs[@]}") ;;
+  *) echo "setup: unknown argument '$what' (expected build, test or bench)" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${pkgs[@]}"; do

@@ -13,8 +13,9 @@
 namespace ovicut::cli {
 namespace {
 
-const std::vector<std::string> kCtlCommands = {"Reset",   "Start",     "Stop",  "Hold", "Unhold",
-                                               "Suspend", "Unsuspend", "Abort", "Clear"};
+// The cell's commands, and `status` (the controller's status line as JSON, docs/services.md).
+const std::vector<std::string> kCtlCommands = {"Reset",   "Start",     "Stop",  "Hold",  "Unhold",
+                                               "Suspend", "Unsuspend", "Abort", "Clear", "status"};
 
 // A subcommand with the --config option every command takes.
 CLI::App* add_command(CLI::App& app, const char* name, const char* what, std::string& config_path) {
@@ -94,7 +95,9 @@ int run(int argc, char** argv) {
 
   CtlOptions ctl;
   CLI::App* c_ctl = add_command(app, "ctl", "send a command to the running controller", config_path);
-  c_ctl->add_option("COMMAND", ctl.command, "Reset, Start, Stop, Hold, Unhold, Suspend, Unsuspend, Abort or Clear")
+  c_ctl
+      ->add_option("COMMAND", ctl.command,
+                   "Reset, Start, Stop, Hold, Unhold, Suspend, Unsuspend, Abort, Clear, or status (the status as JSON)")
       ->required();
 
   StatusOptions status;
@@ -131,7 +134,7 @@ int run(int argc, char** argv) {
       }
       if (!known) {
         std::cerr << "ovicut ctl: unknown command \"" << ctl.command
-                  << "\" (expected Reset, Start, Stop, Hold, Unhold, Suspend, Unsuspend, Abort or Clear)\n";
+                  << "\" (expected Reset, Start, Stop, Hold, Unhold, Suspend, Unsuspend, Abort, Clear or status)\n";
         return kExitBadInput;
       }
       return run_ctl(load_config(config_path, false, "ctl"), ctl);

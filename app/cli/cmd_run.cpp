@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstring>
 #include <cstdio>
 #include <filesystem>
@@ -28,7 +29,7 @@
 #include "drivers/scanner_link/scanner_link_options.hpp"
 #include "hal/linux/libmodbus_master.hpp"
 #include "hal/linux/socketcan_bus.hpp"
-#include "sim/can/udp_can_bus.hpp"
+#include "hal/linux/udp_can_bus.hpp"
 
 namespace ovicut::cli {
 namespace {
@@ -79,7 +80,7 @@ std::unique_ptr<hal::CanBus> open_link(const config::RobotLinkConfig& l, const h
     }
     return bus;
   }
-  auto bus = std::make_unique<sim::UdpCanBus>(clock);
+  auto bus = std::make_unique<hal::UdpCanBus>(clock);
   if (auto r = bus->open(l.udp_local, l.udp_remote); !r) {
     throw EnvironmentError(std::string("ovicut run: ") + which + ": cannot open UDP link " + l.udp_local + " -> " +
                            l.udp_remote + ": " + r.error().what);
@@ -100,7 +101,13 @@ int run_run(const config::CellConfig& cfg, const RunOptions& o) {
   if (auto c = app::read_calib_json(cfg.calibration.file)) {
     X = c->X;
     Y = c->Y;
-    calib_ok = c->rms_rot_deg <= cfg.calibration.max_residual_rot_deg && c->rms_mm <= cfg.calibration.max_residual_mm;
+    // The same check the cell's calibration mode applies: date, age, residuals.
+    if (auto v = app::check_validity(*c, cfg.calibration, std::chrono::system_clock::now()); v) {
+      calib_ok = true;
+    } else {
+      std::fprintf(stderr, "ovicut run: %s: %s (production refused: CALIBRATION_INVALID)\n",
+                   cfg.calibration.file.c_str(), v.error().c_str());
+    }
   } else {
     std::fprintf(stderr, "ovicut run: %s (production refused: CALIBRATION_INVALID)\n", c.error().c_str());
   }
@@ -112,6 +119,8 @@ int run_run(const config::CellConfig& cfg, const RunOptions& o) {
   std::unique_ptr<hal::Scanner> scanner = std::make_unique<UnavailableScanner>();
   if (cfg.scanner.transport == config::ScannerTransport::Tcp)
     scanner = std::make_unique<hal::TcpScanner>(drivers::tcp_scanner_options(cfg.scanner));
+  // Each carcass's plan (JSON, SVG, RAPID) is kept in the output folder.
+  std::filesystem::create_directories(cfg.paths.output_dir);
   app::PlanWorker planner(cfg, Y, cfg.paths.output_dir);
   std::filesystem::create_directories(std::filesystem::path(cfg.paths.journal).parent_path().empty()
                                           ? "."

@@ -3,7 +3,6 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
-#include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -35,30 +34,9 @@ ScannerBridgeServer::~ScannerBridgeServer() { stop(); }
 
 Expected<std::uint16_t, int> ScannerBridgeServer::start() {
   if (thread_.joinable()) return port_;
-  listen_fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
-  if (listen_fd_ < 0) return unexpected(errno);
-  const int yes = 1;
-  ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(port_);
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof a;
-  if (::bind(listen_fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(listen_fd_, 4) != 0 ||
-      ::getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
-    const int e = errno;
-    ::close(listen_fd_);
-    listen_fd_ = -1;
-    return unexpected(e);
-  }
-  port_ = ntohs(a.sin_port);
-  wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
-  if (wake_fd_ < 0) {
-    const int e = errno;
-    ::close(listen_fd_);
-    listen_fd_ = -1;
-    return unexpected(e);
-  }
+  auto port = listener_.open(port_, 4);
+  if (!port) return port;
+  port_ = *port;
   stop_.store(false);
   thread_ = std::thread([this] { run(); });
   return port_;
@@ -67,13 +45,10 @@ Expected<std::uint16_t, int> ScannerBridgeServer::start() {
 void ScannerBridgeServer::stop() {
   if (!thread_.joinable()) return;
   stop_.store(true);
-  const std::uint64_t one = 1;
-  (void)!::write(wake_fd_, &one, sizeof one);
+  listener_.wake();
   thread_.join();
   close_client();
-  ::close(listen_fd_);
-  ::close(wake_fd_);
-  listen_fd_ = wake_fd_ = -1;
+  listener_.close();
 }
 
 void ScannerBridgeServer::set_cloud_source(CloudSource source) {
@@ -105,11 +80,11 @@ void ScannerBridgeServer::close_client() {
 
 void ScannerBridgeServer::run() {
   while (!stop_.load()) {
-    pollfd p[3] = {{wake_fd_, POLLIN, 0}, {listen_fd_, POLLIN, 0}, {client_fd_, POLLIN, 0}};
+    pollfd p[3] = {{listener_.wake_fd(), POLLIN, 0}, {listener_.listen_fd(), POLLIN, 0}, {client_fd_, POLLIN, 0}};
     const int n = ::poll(p, client_fd_ >= 0 ? 3 : 2, 100);
     if (n <= 0) continue;
     if ((p[1].revents & POLLIN) != 0) {
-      const int c = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+      const int c = ::accept4(listener_.listen_fd(), nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
       if (c >= 0) {
         close_client();
         client_fd_ = c;
@@ -211,7 +186,7 @@ bool ScannerBridgeServer::send_all(const std::vector<char>& bytes) {
       continue;
     }
     if (r < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return false;
-    pollfd p[2] = {{client_fd_, POLLOUT, 0}, {wake_fd_, POLLIN, 0}};
+    pollfd p[2] = {{client_fd_, POLLOUT, 0}, {listener_.wake_fd(), POLLIN, 0}};
     (void)::poll(p, 2, 50);
   }
   return true;

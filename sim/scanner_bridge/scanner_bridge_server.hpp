@@ -25,6 +25,7 @@
 #include "algo/base/expected.hpp"
 #include "algo/base/pose.hpp"
 #include "algo/cloud/point_cloud.hpp"
+#include "sim/net/loopback_listener.hpp"
 
 namespace ovicut::sim {
 
@@ -59,7 +60,8 @@ class ScannerBridgeServer {
   bool send_all(const std::vector<char>& bytes);
 
   std::uint16_t port_;
-  int listen_fd_ = -1, wake_fd_ = -1, client_fd_ = -1;
+  LoopbackListener listener_;
+  int client_fd_ = -1;
   std::string line_;  // server thread
   std::mutex mu_;
   CloudSource source_;

@@ -4,7 +4,6 @@
 #include <modbus/modbus.h>
 #include <netinet/in.h>
 #include <poll.h>
-#include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -39,30 +38,9 @@ ValveTerminalServer::~ValveTerminalServer() {
 
 Expected<std::uint16_t, int> ValveTerminalServer::start() {
   if (thread_.joinable()) return port_;
-  listen_fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
-  if (listen_fd_ < 0) return unexpected(errno);
-  const int yes = 1;
-  ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(opt_.port);
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof a;
-  if (::bind(listen_fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(listen_fd_, 8) != 0 ||
-      ::getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
-    const int e = errno;
-    ::close(listen_fd_);
-    listen_fd_ = -1;
-    return unexpected(e);
-  }
-  port_ = ntohs(a.sin_port);
-  wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
-  if (wake_fd_ < 0) {
-    const int e = errno;
-    ::close(listen_fd_);
-    listen_fd_ = -1;
-    return unexpected(e);
-  }
+  auto port = listener_.open(opt_.port, 8);
+  if (!port) return port;
+  port_ = *port;
   stop_.store(false);
   thread_ = std::thread([this] { run(); });
   return port_;
@@ -71,13 +49,10 @@ Expected<std::uint16_t, int> ValveTerminalServer::start() {
 void ValveTerminalServer::stop() {
   if (!thread_.joinable()) return;
   stop_.store(true);
-  const std::uint64_t one = 1;
-  (void)!::write(wake_fd_, &one, sizeof one);
+  listener_.wake();
   thread_.join();
   for (auto& c : clients_) close_client(c);
-  ::close(listen_fd_);
-  ::close(wake_fd_);
-  listen_fd_ = wake_fd_ = -1;
+  listener_.close();
 }
 
 void ValveTerminalServer::close_client(Client& c) {
@@ -133,8 +108,8 @@ void ValveTerminalServer::run() {
       for (auto& c : clients_) close_client(c);
 
     std::size_t n = 0;
-    fds[n++] = {wake_fd_, POLLIN, 0};
-    fds[n++] = {listen_fd_, POLLIN, 0};
+    fds[n++] = {listener_.wake_fd(), POLLIN, 0};
+    fds[n++] = {listener_.listen_fd(), POLLIN, 0};
     for (auto& c : clients_) {
       if (c.fd < 0) continue;
       if (c.pending && (next_due < 0 || c.due < next_due)) next_due = c.due;
@@ -150,7 +125,7 @@ void ValveTerminalServer::run() {
     if (fds[0].revents & POLLIN) break;  // stop
 
     if (fds[1].revents & POLLIN) {
-      const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
+      const int fd = ::accept4(listener_.listen_fd(), nullptr, nullptr, SOCK_CLOEXEC);
       if (fd >= 0) {
         accepted_.fetch_add(1);
         Client* slot = nullptr;

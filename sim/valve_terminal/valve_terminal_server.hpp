@@ -26,6 +26,7 @@
 #include "config/cell_config.hpp"
 #include "hal/clock.hpp"
 #include "sim/valve_terminal/valve_terminal_model.hpp"
+#include "sim/net/loopback_listener.hpp"
 
 struct _modbus;
 struct _modbus_mapping_t;
@@ -86,7 +87,7 @@ class ValveTerminalServer {
   ValveTerminalModel model_;
   _modbus* ctx_ = nullptr;
   _modbus_mapping_t* mapping_ = nullptr;
-  int listen_fd_ = -1, wake_fd_ = -1;
+  LoopbackListener listener_;
   std::uint16_t port_ = 0;
   std::array<Client, kMaxClients> clients_{};
   std::atomic<bool> stop_{false}, drop_once_{false};

@@ -22,32 +22,13 @@
 #include "algo/calib/so3.hpp"
 #include "algo/kinematics/opw.hpp"
 #include "algo/kinematics/robot_models.hpp"
+#include "sim/calib/view_geometry.hpp"
 
 using namespace ovicut;
+using sim::frame_with_z;
+using sim::in_cone;
 
 namespace {
-
-Vec3 in_cone(const Vec3& axis, double cone, std::mt19937_64& g) {
-  std::uniform_real_distribution<double> U(0.0, 1.0);
-  std::normal_distribution<double> N(0.0, 1.0);
-  const double a = cone * std::sqrt(U(g));
-  Vec3 perp = axis.cross(Vec3(N(g), N(g), N(g)));
-  if (perp.norm() < 1e-9) perp = axis.unitOrthogonal();
-  perp.normalize();
-  return (std::cos(a) * axis + std::sin(a) * perp).normalized();
-}
-
-Mat3 frame_with_z(const Vec3& z, double roll) {
-  const Vec3 zz = z.normalized();
-  Vec3 x = Vec3::UnitZ().cross(zz);
-  if (x.norm() < 1e-6) x = Vec3::UnitX();
-  x.normalize();
-  Mat3 R;
-  R.col(0) = x;
-  R.col(1) = zz.cross(x);
-  R.col(2) = zz;
-  return R * calib::so3_exp(Vec3(0, 0, roll));
-}
 
 bool inside(const JointLimits& l, const Joints& q, double margin) {
   for (std::size_t i = 0; i < 6; ++i)

@@ -83,6 +83,9 @@ const std::vector<Case> kCases = {
      "scanner.address", "port 1..65535", 0, ""},
     {"scanner address missing", "address = \"127.0.0.1:47300\"\n", "", "scanner.address", "missing key", -1000,
      "[scanner]"},
+    {"calibration pose outside limits", "  [-41.783, 14.675, -11.706, 95.849, 87.804, 1.004],",
+     "  [-41.783, -120.0, -11.706, 95.849, 87.804, 1.004],", "calibration.scan_robot_poses_deg",
+     "row 1: axis 2 at -120.000 deg is outside the joint limits", 0, ""},
     {"calibration poses mismatch", "cut_robot_poses_deg = [\n", "cut_robot_poses_deg = [\n  [0, 0, 0, 0, 30, 0],\n",
      "calibration.cut_robot_poses_deg", "one cutting-robot pose per", 0, ""},
 };

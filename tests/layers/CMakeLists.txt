@@ -6,3 +6,8 @@ set_tests_properties(layers_check PROPERTIES LABELS "unit")
 add_test(NAME layers_check_catches_violation
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh ${CMAKE_CURRENT_SOURCE_DIR}/fixture_violation)
 set_tests_properties(layers_check_catches_violation PROPERTIES LABELS "unit" WILL_FAIL TRUE)
+
+# ... and where a command of the real cell (cmd_run) includes a simulator header.
+add_test(NAME layers_check_catches_run_using_sim
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh ${CMAKE_CURRENT_SOURCE_DIR}/fixture_run_uses_sim)
+set_tests_properties(layers_check_catches_run_using_sim PROPERTIES LABELS "unit" WILL_FAIL TRUE)

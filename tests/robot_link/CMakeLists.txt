@@ -20,7 +20,7 @@ add_library(ovicut_can_standalone STATIC
   ${PROJECT_SOURCE_DIR}/drivers/robot_link/protocol.cpp
   ${PROJECT_SOURCE_DIR}/drivers/robot_link/wire_pose.cpp
   ${PROJECT_SOURCE_DIR}/drivers/robot_link/robot_link.cpp
-  ${PROJECT_SOURCE_DIR}/sim/can/udp_can_bus.cpp
+  ${PROJECT_SOURCE_DIR}/hal/linux/udp_can_bus.cpp
   ${PROJECT_SOURCE_DIR}/sim/can/virtual_can_bus.cpp
   ${PROJECT_SOURCE_DIR}/sim/robot/robot_simulator.cpp
   scenario.cpp)

@@ -5,7 +5,7 @@
 
 #include "alloc_counter.hpp"
 #include "rig.hpp"
-#include "sim/can/udp_can_bus.hpp"
+#include "hal/linux/udp_can_bus.hpp"
 #include "sim/can/virtual_can_bus.hpp"
 
 namespace {
@@ -47,7 +47,7 @@ BENCHMARK(BM_VirtualBus)->Arg(1)->Arg(64)->Arg(512);
 
 void BM_UdpTransport(benchmark::State& state) {
   hal::SystemClock clock;
-  sim::UdpCanBus a(clock), b(clock);
+  hal::UdpCanBus a(clock), b(clock);
   if (!b.open("127.0.0.1:0", "127.0.0.1:0")) {
     state.SkipWithError("udp open");
     return;

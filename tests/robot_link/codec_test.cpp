@@ -6,7 +6,7 @@
 #include "drivers/robot_link/crc.hpp"
 #include "drivers/robot_link/protocol.hpp"
 #include "drivers/robot_link/wire_pose.hpp"
-#include "sim/can/udp_can_bus.hpp"
+#include "hal/linux/udp_can_bus.hpp"
 
 namespace ovicut::drivers::link {
 namespace {
@@ -150,30 +150,30 @@ TEST(UdpDatagram, RoundTripAndRefusals) {
   f.extended = true;
   f.dlc = 5;
   for (std::uint8_t i = 0; i < 5; ++i) f.data[i] = static_cast<std::uint8_t>(i + 1);
-  std::uint8_t d[sim::kUdpCanDatagramSize];
-  sim::encode_udp_can(f, 77, d);
+  std::uint8_t d[hal::kUdpCanDatagramSize];
+  hal::encode_udp_can(f, 77, d);
   hal::CanFrame g;
   std::uint32_t n = 0;
-  ASSERT_TRUE(sim::decode_udp_can(d, sizeof d, g, n));
+  ASSERT_TRUE(hal::decode_udp_can(d, sizeof d, g, n));
   EXPECT_EQ(n, 77u);
   EXPECT_EQ(g.id, f.id);
   EXPECT_TRUE(g.extended);
   EXPECT_EQ(g.dlc, 5);
   EXPECT_EQ(g.data, f.data);
-  EXPECT_FALSE(sim::decode_udp_can(d, sizeof d - 1, g, n));
+  EXPECT_FALSE(hal::decode_udp_can(d, sizeof d - 1, g, n));
   std::uint8_t e[sizeof d];
   std::memcpy(e, d, sizeof d);
   e[0] = 'X';
-  EXPECT_FALSE(sim::decode_udp_can(e, sizeof e, g, n));
+  EXPECT_FALSE(hal::decode_udp_can(e, sizeof e, g, n));
   std::memcpy(e, d, sizeof d);
   e[12] = 9;
-  EXPECT_FALSE(sim::decode_udp_can(e, sizeof e, g, n));
+  EXPECT_FALSE(hal::decode_udp_can(e, sizeof e, g, n));
   std::memcpy(e, d, sizeof d);
   e[22] = 1;  // data past dlc
-  EXPECT_FALSE(sim::decode_udp_can(e, sizeof e, g, n));
+  EXPECT_FALSE(hal::decode_udp_can(e, sizeof e, g, n));
   std::memcpy(e, d, sizeof d);
   e[13] = 0;  // standard id flag with a 25-bit id
-  EXPECT_FALSE(sim::decode_udp_can(e, sizeof e, g, n));
+  EXPECT_FALSE(hal::decode_udp_can(e, sizeof e, g, n));
 }
 
 }  // namespace

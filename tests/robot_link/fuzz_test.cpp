@@ -8,7 +8,7 @@
 #include <random>
 
 #include "drivers/robot_link/protocol.hpp"
-#include "sim/can/udp_can_bus.hpp"
+#include "hal/linux/udp_can_bus.hpp"
 
 namespace ovicut::drivers::link {
 namespace {
@@ -97,16 +97,16 @@ TEST(LinkFuzz, UdpDatagramDecoder) {
       f.id = static_cast<std::uint32_t>(rng() % 0x800);
       f.dlc = static_cast<std::uint8_t>(rng() % 9);
       for (std::size_t k = 0; k < f.dlc; ++k) f.data[k] = static_cast<std::uint8_t>(rng());
-      sim::encode_udp_can(f, static_cast<std::uint32_t>(rng()), d);
+      hal::encode_udp_can(f, static_cast<std::uint32_t>(rng()), d);
       d[rng() % 24] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
     }
     const std::size_t n = rng() % 8 == 0 ? rng() % 33 : 24;
     hal::CanFrame g;
     std::uint32_t counter = 0;
-    if (!sim::decode_udp_can(d, n, g, counter)) continue;
+    if (!hal::decode_udp_can(d, n, g, counter)) continue;
     ++accepted;
-    std::uint8_t e[sim::kUdpCanDatagramSize];
-    sim::encode_udp_can(g, counter, e);
+    std::uint8_t e[hal::kUdpCanDatagramSize];
+    hal::encode_udp_can(g, counter, e);
     EXPECT_EQ(std::memcmp(d, e, sizeof e), 0) << "accepted a non-canonical datagram";
     EXPECT_LE(g.dlc, 8);
   }

@@ -9,7 +9,7 @@
 
 #include "link_fixture.hpp"
 #include "scenario.hpp"
-#include "sim/can/udp_can_bus.hpp"
+#include "hal/linux/udp_can_bus.hpp"
 
 #ifndef OVICUT_ROBOT_PROGRAM
 #error "OVICUT_ROBOT_PROGRAM: path of robot_link_vcan_robot"
@@ -41,7 +41,7 @@ struct Child {
 
 TEST(RobotLinkUdp, EveryCommandAcrossTwoProcesses) {
   hal::SystemClock clock;
-  sim::UdpCanBus bus(clock);
+  hal::UdpCanBus bus(clock);
   ASSERT_TRUE(bus.open("127.0.0.1:0", "127.0.0.1:0"));  // the robot's port is learnt from its first datagram
   const std::string remote = "127.0.0.1:" + std::to_string(bus.local_port());
   Child child;
@@ -79,7 +79,7 @@ TEST(RobotLinkUdp, EveryCommandAcrossTwoProcesses) {
 
 TEST(RobotLinkUdp, OnlyLoopbackAddresses) {
   hal::SystemClock clock;
-  sim::UdpCanBus bus(clock);
+  hal::UdpCanBus bus(clock);
   EXPECT_FALSE(bus.open("0.0.0.0:0", "127.0.0.1:9"));
   EXPECT_FALSE(bus.open("127.0.0.1:0", "10.0.0.1:9"));
   EXPECT_FALSE(bus.open("127.0.0.1", "127.0.0.1:9"));
@@ -89,7 +89,7 @@ TEST(RobotLinkUdp, OnlyLoopbackAddresses) {
 
 TEST(RobotLinkUdp, GarbageDatagramsAreCountedAndDropped) {
   hal::SystemClock clock;
-  sim::UdpCanBus a(clock), b(clock);
+  hal::UdpCanBus a(clock), b(clock);
   ASSERT_TRUE(b.open("127.0.0.1:0", "127.0.0.1:0"));
   const std::string to_b = "127.0.0.1:" + std::to_string(b.local_port());
   ASSERT_TRUE(a.open("127.0.0.1:0", to_b));
@@ -106,7 +106,7 @@ TEST(RobotLinkUdp, GarbageDatagramsAreCountedAndDropped) {
   EXPECT_EQ(g.data[0], 0xAB);
   EXPECT_GT(g.stamp, 0);
   // A stranger on another port is ignored now that the peer is known.
-  sim::UdpCanBus c(clock);
+  hal::UdpCanBus c(clock);
   ASSERT_TRUE(c.open("127.0.0.1:0", to_b));
   ASSERT_EQ(c.send(f), hal::SendResult::Sent);
   for (int i = 0; i < 50; ++i) {

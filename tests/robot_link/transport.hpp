@@ -1,20 +1,20 @@
 #pragma once
 // Command-line transport selection of the two-process programs:
 //   --can IFACE              SocketCAN (vcan0 in the qemu guest)
-//   --udp LOCAL REMOTE       UDP on loopback, HOST:PORT each (sim/can/udp_can_bus.hpp)
+//   --udp LOCAL REMOTE       UDP on loopback, HOST:PORT each (hal/linux/udp_can_bus.hpp)
 #include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string>
 
 #include "hal/linux/socketcan_bus.hpp"
-#include "sim/can/udp_can_bus.hpp"
+#include "hal/linux/udp_can_bus.hpp"
 
 namespace ovicut::test {
 
 struct Transport {
   std::unique_ptr<hal::SocketCanBus> can;
-  std::unique_ptr<sim::UdpCanBus> udp;
+  std::unique_ptr<hal::UdpCanBus> udp;
   hal::CanBus* bus = nullptr;
   std::string error;
   void wait(int ms) {
@@ -40,7 +40,7 @@ inline Transport open_transport(int argc, char** argv, const hal::Clock& clock) 
       return t;
     }
     if (std::strcmp(argv[i], "--udp") == 0 && i + 2 < argc) {
-      t.udp = std::make_unique<sim::UdpCanBus>(clock);
+      t.udp = std::make_unique<hal::UdpCanBus>(clock);
       if (auto r = t.udp->open(argv[i + 1], argv[i + 2]); !r) {
         t.error = std::string("cannot open udp: ") + r.error().what;
         return t;

@@ -5,12 +5,13 @@
 
 #include "config/cell_config.hpp"
 #include "sim/carcass/carcass_model.hpp"
+#include "tests/support/sanitizer_scale.hpp"
 
 namespace {
 using namespace ovicut;
 using namespace ovicut::sim;
 
-constexpr int kCarcasses = 200;
+constexpr int kCarcasses = test::cases(200);
 
 TEST(CarcassModel, RandomCarcassesStayInsideTheEnvelope) {
   const config::CuttingConfig cut;
@@ -134,7 +135,7 @@ TEST(CarcassModel, Cut7CrossesTwoHindLegs) {
 }
 
 TEST(CarcassModel, BodyWidthAtCut4IsTheSectionsExtent) {
-  for (int s = 1; s <= 20; ++s) {
+  for (int s = 1; s <= test::cases(20); ++s) {
     const auto m = CarcassModel::random(static_cast<std::uint64_t>(s));
     const auto& t = m.truth();
     const double z4 = t.z_foreleg + 0.5 * (t.z_hindleg - t.z_foreleg);

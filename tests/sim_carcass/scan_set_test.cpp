@@ -10,6 +10,7 @@
 #include "sim/scanner/scan_pose_design.hpp"
 #include "sim/scanner/scan_set.hpp"
 #include "sim/scanner/visible_truth.hpp"
+#include "tests/support/sanitizer_scale.hpp"
 
 namespace {
 using namespace ovicut;
@@ -36,7 +37,7 @@ struct Occupancy {
 TEST(ScanSet, MergedScansLieOnTheCarcassAndCoverBackAndFlanks) {
   const auto cfg = sim_test_config();
   ScanSet set;
-  for (int s = 1; s <= 8; ++s) {
+  for (int s = 1; s <= test::cases(8); ++s) {
     SCOPED_TRACE("seed " + std::to_string(s));
     const auto m = CarcassModel::random(static_cast<std::uint64_t>(s));
     ASSERT_TRUE(simulate_scans(cfg, m, static_cast<std::uint64_t>(s), set));
@@ -114,7 +115,7 @@ TEST(ScanSet, MergedScansLieOnTheCarcassAndCoverBackAndFlanks) {
 // noise-free surface of the configured scans.
 TEST(ScanSet, TruthMatchesTheVisibleSurface) {
   const auto cfg = sim_test_config();
-  for (int s : {1, 2, 3, 4}) {
+  for (int s = 1; s <= test::cases(4); ++s) {
     SCOPED_TRACE("seed " + std::to_string(s));
     const auto m = CarcassModel::random(static_cast<std::uint64_t>(s));
     auto v = visible_truth(cfg, m, 1.0);

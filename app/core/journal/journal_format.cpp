@@ -4,6 +4,8 @@
 #include <charconv>
 #include <cstring>
 
+#include "app/core/text/bounded_writer.hpp"
+
 namespace ovicut::app {
 namespace {
 
@@ -17,30 +19,11 @@ constexpr std::array<std::uint32_t, 256> make_crc_table() {
   return t;
 }
 constexpr auto kCrcTable = make_crc_table();
-constexpr char kHex[] = "0123456789abcdef";
 
-// Bounded appender into a fixed buffer; ok() false once anything did not fit.
-class Out {
+// The journal's fields on top of the bounded writer: a numbered name.
+class Out : public BoundedWriter {
  public:
-  Out(char* b, std::size_t cap) : b_(b), cap_(cap) {}
-  void put(char c) {
-    if (n_ < cap_)
-      b_[n_++] = c;
-    else
-      full_ = true;
-  }
-  void put(std::string_view s) {
-    for (char c : s) put(c);
-  }
-  template <typename I>
-  void num(I v) {
-    char tmp[24];
-    auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
-    put(std::string_view(tmp, static_cast<std::size_t>(r.ptr - tmp)));
-  }
-  void hex8(std::uint32_t v) {
-    for (int s = 28; s >= 0; s -= 4) put(kHex[(v >> s) & 0xFU]);
-  }
+  using BoundedWriter::BoundedWriter;
   void name(const char* const* table, std::size_t count, std::uint8_t i) {
     num(static_cast<unsigned>(i));
     if (table == nullptr || i >= count || table[i] == nullptr) return;
@@ -56,14 +39,6 @@ class Out {
     put(':');
     put(std::string_view(s, k));
   }
-  [[nodiscard]] bool ok() const { return !full_; }
-  [[nodiscard]] std::size_t size() const { return n_; }
-
- private:
-  char* b_;
-  std::size_t cap_;
-  std::size_t n_ = 0;
-  bool full_ = false;
 };
 
 void civil_from_days(std::int64_t z, std::int64_t& y, unsigned& m, unsigned& d) {
@@ -206,8 +181,8 @@ std::size_t format_journal_line(const JournalRecord& r, const JournalNames& name
       o.put(static_cast<char>(c));
     } else {
       o.put("\\x");
-      o.put(kHex[c >> 4]);
-      o.put(kHex[c & 0xFU]);
+      o.hex_digit(static_cast<unsigned>(c) >> 4U);
+      o.hex_digit(static_cast<unsigned>(c));
     }
   }
   o.put('"');

@@ -122,7 +122,7 @@ void PlanWorker::write_files(const plan::Plan& p, double ms) {
   bool ok = static_cast<bool>(write_file_atomic(base + ".plan.json", plan_json_text(p, ms)));
   ok = static_cast<bool>(write_file_atomic(
            base + ".plan.svg",
-           plan_svg_text(p, planner_->filtered(), "ovicut sim: carcass " + std::to_string(job_.carcass_id)))) &&
+           plan_svg_text(p, planner_->filtered(), cfg_.name + ": carcass " + std::to_string(job_.carcass_id)))) &&
        ok;
   RapidOptions ro;
   ro.tool = cfg_.cutter.tool;

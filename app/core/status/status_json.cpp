@@ -5,24 +5,16 @@
 #include <string_view>
 
 #include "app/core/journal/journal_format.hpp"
+#include "app/core/text/bounded_writer.hpp"
 
 namespace ovicut::app {
 namespace {
 
-class Out {
+// JSON on top of the bounded writer: escaped strings, null for non-finite numbers.
+class Out : public BoundedWriter {
  public:
-  Out(char* b, std::size_t cap) : b_(b), cap_(cap) {}
-  void put(char c) {
-    if (n_ < cap_)
-      b_[n_++] = c;
-    else
-      full_ = true;
-  }
-  void put(std::string_view s) {
-    for (char c : s) put(c);
-  }
+  using BoundedWriter::BoundedWriter;
   void str(const char* s, std::size_t max) {
-    constexpr char kHex[] = "0123456789abcdef";
     put('"');
     for (std::size_t i = 0; i < max && s[i] != '\0'; ++i) {
       const auto c = static_cast<unsigned char>(s[i]);
@@ -31,19 +23,13 @@ class Out {
         put(static_cast<char>(c));
       } else if (c < 0x20 || c >= 0x7f) {
         put("\\u00");
-        put(kHex[c >> 4]);
-        put(kHex[c & 0xFU]);
+        hex_digit(c >> 4U);
+        hex_digit(c);
       } else {
         put(static_cast<char>(c));
       }
     }
     put('"');
-  }
-  template <typename I>
-  void num(I v) {
-    char tmp[32];
-    auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
-    put(std::string_view(tmp, static_cast<std::size_t>(r.ptr - tmp)));
   }
   void real(double v) {
     if (!std::isfinite(v)) {
@@ -57,13 +43,6 @@ class Out {
     put(k);
     put("\":");
   }
-  [[nodiscard]] std::size_t size() const { return full_ ? 0 : n_; }
-
- private:
-  char* b_;
-  std::size_t cap_;
-  std::size_t n_ = 0;
-  bool full_ = false;
 };
 
 }  // namespace
@@ -138,7 +117,7 @@ std::size_t format_status_json(const StatusSnapshot& s, const StatusMeta& m, cha
   o.key("period_ms");
   o.num(m.period_ms);
   o.put("}\n");
-  return o.size();
+  return o.ok() ? o.size() : 0;
 }
 
 }  // namespace ovicut::app

@@ -26,7 +26,7 @@
 #include "hal/can_bus.hpp"
 #include "hal/clock.hpp"
 
-namespace ovicut::sim {
+namespace ovicut::hal {
 
 constexpr std::size_t kUdpCanDatagramSize = 24;
 
@@ -77,4 +77,4 @@ class UdpCanBus final : public hal::CanBus {
   std::size_t n_filters_ = 0;
 };
 
-}  // namespace ovicut::sim
+}  // namespace ovicut::hal

@@ -1,4 +1,4 @@
-#include "sim/can/udp_can_bus.hpp"
+#include "hal/linux/udp_can_bus.hpp"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -11,7 +11,7 @@
 #include <cstring>
 #include <string>
 
-namespace ovicut::sim {
+namespace ovicut::hal {
 namespace {
 
 constexpr std::uint8_t kMagic[4] = {'O', 'V', 'C', '1'};
@@ -184,4 +184,4 @@ bool UdpCanBus::wait_readable(int timeout_ms) {
   return poll(&p, 1, timeout_ms) > 0;
 }
 
-}  // namespace ovicut::sim
+}  // namespace ovicut::hal

@@ -1,0 +1,173 @@
+#pragma once
+// The rig of the `ovicut run` end-to-end tests: a cell configuration pointed
+// at a RunPlant's ports (written as a TOML file, loaded by the program as an
+// operator's file would be), a calib.json of the plant's true geometry, and
+// the `ovicut` binary run as a child process and commanded with `ovicut ctl`.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/core/calib_files/calib_json.hpp"
+#include "app/core/status/status_file_reader.hpp"
+#include "config/loader.hpp"
+
+namespace ovicut::test {
+
+// Sets KEY's line in [SECTION] of a TOML text (the key must be there).
+inline std::string set_key(std::string text, const std::string& section, const std::string& key,
+                           const std::string& value) {
+  const auto head = text.find("\n[" + section + "]\n");
+  if (head == std::string::npos) throw std::runtime_error("no [" + section + "]");
+  const auto end = text.find("\n[", head + 1);
+  const auto at = text.find("\n" + key + " = ", head);
+  if (at == std::string::npos || (end != std::string::npos && at > end))
+    throw std::runtime_error("no " + key + " in [" + section + "]");
+  const auto eol = text.find('\n', at + 1);
+  return text.replace(at + 1, eol - at - 1, key + " = " + value);
+}
+
+inline std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+
+struct RunRigPorts {
+  std::uint16_t valve_terminal = 0, scan_link = 0, cut_link = 0, scanner = 0;
+};
+
+// The shipped simulator configuration, pointed at the plant and at dir, with
+// short holds and dwells so that one carcass takes seconds, not minutes.
+inline std::string run_config_text(const std::string& dir, const RunRigPorts& p) {
+  std::ifstream in(std::string(OVICUT_SOURCE_DIR) + "/config/cell.sim.toml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string t = ss.str();
+  t = set_key(t, "valve_terminal", "port", std::to_string(p.valve_terminal));
+  for (const auto& [link, port] : {std::pair{"scan_link", p.scan_link}, std::pair{"cut_link", p.cut_link}}) {
+    t = set_key(t, link, "transport", quoted("udp"));
+    t = set_key(t, link, "udp_local", quoted("127.0.0.1:0"));
+    t = set_key(t, link, "udp_remote", quoted("127.0.0.1:" + std::to_string(port)));
+  }
+  t = set_key(t, "scanner", "transport", quoted("tcp"));
+  t = set_key(t, "scanner", "address", quoted("127.0.0.1:" + std::to_string(p.scanner)));
+  t = set_key(t, "scan", "hold_s", "0.1");
+  t = set_key(t, "cutter", "steriliser_dwell_s", "0.5");
+  t = set_key(t, "calibration", "file", quoted(dir + "/calib.json"));
+  t = set_key(t, "paths", "journal", quoted(dir + "/ovicut.journal"));
+  t = set_key(t, "paths", "status", quoted(dir + "/ovicut.status"));
+  t = set_key(t, "paths", "control_socket", quoted(dir + "/ovicut.sock"));
+  t = set_key(t, "paths", "output_dir", quoted(dir + "/out"));
+  return t;
+}
+
+// calib.json with the plant's true X, Y, Z, dated age_days ago.
+inline void write_true_calibration(const config::CellConfig& cfg, const std::string& path, double age_days) {
+  app::CalibFile f;
+  f.X = cfg.sim.true_X;
+  f.Y = cfg.sim.true_Y;
+  f.Z = cfg.sim.true_Z;
+  f.samples = f.samples_total = 20;
+  f.rms_rot_deg = 0.02;
+  f.rms_mm = 0.1;
+  f.has_rms = true;
+  f.date = app::format_iso8601_utc(std::chrono::system_clock::now() -
+                                   std::chrono::seconds(static_cast<long long>(age_days * 86400)));
+  if (!app::write_calib_json(path, f)) throw std::runtime_error("cannot write " + path);
+}
+
+// Runs `ovicut ARGS...` to its end (bounded by the command's own 1 s
+// timeouts); returns the exit status, output to log.
+inline int ovicut_exit(const std::vector<std::string>& args, const std::string& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (FILE* f = std::freopen(log.c_str(), "a", stdout)) (void)f;
+    dup2(1, 2);
+    std::vector<char*> argv{const_cast<char*>(OVICUT_BINARY)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(OVICUT_BINARY, argv.data());
+    _exit(127);
+  }
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+class RunProcess {
+ public:
+  RunProcess(const std::string& config, const std::string& log) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      if (FILE* f = std::freopen(log.c_str(), "w", stdout)) (void)f;
+      dup2(1, 2);
+      execl(OVICUT_BINARY, OVICUT_BINARY, "run", "--config", config.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+  }
+  ~RunProcess() {
+    if (pid_ > 0 && !exited_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  RunProcess(const RunProcess&) = delete;
+  RunProcess& operator=(const RunProcess&) = delete;
+
+  // Sends sig and waits up to limit for the exit; nullopt if still running.
+  std::optional<int> signal_and_wait(int sig, std::chrono::milliseconds limit) {
+    kill(pid_, sig);
+    const auto until = std::chrono::steady_clock::now() + limit;
+    while (std::chrono::steady_clock::now() < until) {
+      int st = 0;
+      if (waitpid(pid_, &st, WNOHANG) == pid_) {
+        exited_ = true;
+        return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return std::nullopt;
+  }
+  [[nodiscard]] bool running() {
+    if (exited_) return false;
+    int st = 0;
+    if (waitpid(pid_, &st, WNOHANG) == pid_) exited_ = true;
+    return !exited_;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool exited_ = false;
+};
+
+// Polls pred every 50 ms until it holds or limit passes.
+template <typename Pred>
+bool wait_for(Pred pred, std::chrono::milliseconds limit) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < until) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return pred();
+}
+
+inline std::optional<app::StatusSnapshot> read_status(const std::string& path) {
+  auto f = app::read_status_file(path);
+  if (!f) return std::nullopt;
+  return f->snapshot;
+}
+
+inline std::string file_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace ovicut::test
