@@ -4,7 +4,7 @@ set(RL_LINKS ovicut_sim ovicut_drivers ovicut_hal ovicut_algo ovicut_config)
 ovicut_test(robot_link_codec_test SOURCES codec_test.cpp fuzz_test.cpp LINKS ${RL_LINKS} LABELS unit)
 ovicut_test(socketcan_error_test SOURCES socketcan_error_test.cpp LINKS ovicut_hal LABELS unit)
 ovicut_test(virtual_can_bus_test SOURCES virtual_can_bus_test.cpp LINKS ${RL_LINKS} ovicut_test_support LABELS unit)
-ovicut_test(robot_link_sim_test SOURCES robot_link_sim_test.cpp LINKS ${RL_LINKS} LABELS sim)
+ovicut_test(robot_link_sim_test SOURCES robot_link_sim_test.cpp robot_link_faults_test.cpp LINKS ${RL_LINKS} LABELS sim)
 ovicut_test(robot_link_alloc_test SOURCES robot_link_alloc_test.cpp LINKS ${RL_LINKS} ovicut_test_support LABELS sim)
 
 # The programs the qemu guest runs (a busybox initramfs, no shared libraries)
@@ -23,6 +23,7 @@ add_library(ovicut_can_standalone STATIC
   ${PROJECT_SOURCE_DIR}/hal/linux/udp_can_bus.cpp
   ${PROJECT_SOURCE_DIR}/sim/can/virtual_can_bus.cpp
   ${PROJECT_SOURCE_DIR}/sim/robot/robot_simulator.cpp
+  ${PROJECT_SOURCE_DIR}/sim/robot/robot_motion.cpp
   scenario.cpp)
 target_include_directories(ovicut_can_standalone PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ovicut_can_standalone PUBLIC ovicut_algo ovicut_sanitize PRIVATE ovicut_warnings)

@@ -74,4 +74,11 @@ struct Rig {
   }
 };
 
+inline double rot_err(const Mat3& a, const Mat3& b) { return Eigen::AngleAxisd(a.transpose() * b).angle(); }
+
+// The robot stands at scan/calibration target `target`, its flange pose reported.
+inline bool standing_at(const drivers::RobotStatus& s, int target) {
+  return s.valid && !s.moving && s.in_position && s.target == target && s.flange_valid && !s.busy;
+}
+
 }  // namespace ovicut::test
