@@ -3,6 +3,7 @@
 // at a RunPlant's ports (written as a TOML file, loaded by the program as an
 // operator's file would be), a calib.json of the plant's true geometry, and
 // the `ovicut` binary run as a child process and commanded with `ovicut ctl`.
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -82,16 +83,25 @@ inline void write_true_calibration(const config::CellConfig& cfg, const std::str
   if (!app::write_calib_json(path, f)) throw std::runtime_error("cannot write " + path);
 }
 
+// In a forked child: stdout and stderr to the file at path (async-signal-safe).
+inline void redirect_output(const char* path, int mode) {
+  const int fd = ::open(path, O_WRONLY | O_CREAT | O_CLOEXEC | mode, 0644);
+  if (fd < 0) return;
+  dup2(fd, 1);
+  dup2(fd, 2);
+}
+
 // Runs `ovicut ARGS...` to its end (bounded by the command's own 1 s
 // timeouts); returns the exit status, output to log.
 inline int ovicut_exit(const std::vector<std::string>& args, const std::string& log) {
+  // Everything the child needs is prepared before fork(): the plant's threads
+  // run on, and the child may only call async-signal-safe functions.
+  std::vector<char*> argv{const_cast<char*>(OVICUT_BINARY)};
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
-    if (FILE* f = std::freopen(log.c_str(), "a", stdout)) (void)f;
-    dup2(1, 2);
-    std::vector<char*> argv{const_cast<char*>(OVICUT_BINARY)};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
+    redirect_output(log.c_str(), O_APPEND);
     execv(OVICUT_BINARY, argv.data());
     _exit(127);
   }
@@ -105,8 +115,7 @@ class RunProcess {
   RunProcess(const std::string& config, const std::string& log) {
     pid_ = fork();
     if (pid_ == 0) {
-      if (FILE* f = std::freopen(log.c_str(), "w", stdout)) (void)f;
-      dup2(1, 2);
+      redirect_output(log.c_str(), O_TRUNC);
       execl(OVICUT_BINARY, OVICUT_BINARY, "run", "--config", config.c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
