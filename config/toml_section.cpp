@@ -232,7 +232,7 @@ std::vector<std::vector<double>> Section::real_rows(std::string_view key, double
 
 Pose Section::pose(std::string_view key) {
   Section s = table(key);
-  const Pose p = s.pose_fields();
+  Pose p = s.pose_fields();
   s.finish();
   return p;
 }

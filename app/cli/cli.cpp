@@ -1,10 +1,12 @@
 #include "app/cli/cli.hpp"
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cstdio>
 #include <exception>
 #include <iostream>
 #include <string>
+#include <string_view>
 
 #include "app/cli/commands.hpp"
 #include "app/cli/exit_codes.hpp"
@@ -14,8 +16,8 @@ namespace ovicut::cli {
 namespace {
 
 // The cell's commands, and `status` (the controller's status line as JSON, docs/services.md).
-const std::vector<std::string> kCtlCommands = {"Reset",   "Start",     "Stop",  "Hold",  "Unhold",
-                                               "Suspend", "Unsuspend", "Abort", "Clear", "status"};
+constexpr std::array<std::string_view, 10> kCtlCommands = {"Reset",   "Start",     "Stop",  "Hold",  "Unhold",
+                                                           "Suspend", "Unsuspend", "Abort", "Clear", "status"};
 
 // A subcommand with the --config option every command takes.
 CLI::App* add_command(CLI::App& app, const char* name, const char* what, std::string& config_path) {
@@ -127,7 +129,7 @@ int run(int argc, char** argv) {
     if (c_ctl->parsed()) {
       bool known = false;
       for (const auto& k : kCtlCommands) {
-        if (CLI::detail::to_lower(k) == CLI::detail::to_lower(ctl.command)) {
+        if (CLI::detail::to_lower(std::string(k)) == CLI::detail::to_lower(ctl.command)) {
           ctl.command = k;
           known = true;
         }

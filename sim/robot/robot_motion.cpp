@@ -90,7 +90,7 @@ void RobotSimulator::advance(hal::Nanos dt) {
         seg_s_ = 0;
         ++seg_;
         progress_ = static_cast<std::uint16_t>(seg_ + 1);
-        if (fault_stop_mid_path_ && 2 * progress_ >= path_n_ && path_n_ > 1) {
+        if (fault_stop_mid_path_ && 2 * static_cast<std::size_t>(progress_) >= path_n_ && path_n_ > 1) {
           flange_ = path_flange(seg_);
           halt(static_cast<std::uint8_t>(FaultCode::StoppedMidPath));
           return;

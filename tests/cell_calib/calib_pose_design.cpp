@@ -12,6 +12,7 @@
 // (`cell_calib_pose_design [pairs=20] [seed=6] [tilt_deg=30] [cone_deg=30]`;
 // it prints the solver's standard deviations for those poses on stderr).
 #include <cmath>
+#include <exception>
 #include <cstdio>
 #include <memory>
 #include <random>
@@ -46,7 +47,7 @@ void print_row(const Joints& q, bool last) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int design(int argc, char** argv) {
   const int n = argc > 1 ? std::atoi(argv[1]) : 20;
   const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 6;
   const double tilt_deg = argc > 3 ? std::atof(argv[3]) : 30;
@@ -108,4 +109,15 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < qc.size(); ++i) print_row(qc[i], i + 1 == qc.size());
   std::printf("]\n");
   return static_cast<int>(qs.size()) == n ? 0 : 1;
+}
+
+// A tool run by hand: a failure (an exception from the solver, say) is one
+// line on stderr and exit 1, not an abort.
+int main(int argc, char** argv) {
+  try {
+    return design(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cell_calib_pose_design: %s\n", e.what());
+    return 1;
+  }
 }

@@ -20,7 +20,7 @@ struct Case {
   const char* header;   // with line_offset -1000: the header line to find
 };
 
-const std::vector<Case> kCases = {
+constexpr Case kCases[] = {
     {"unknown key", "pulse_ms = 200", "pulse_ms = 200\npulse_mss = 200", "valve_terminal.pulse_mss", "unknown key", 1,
      ""},
     {"missing key", "unit_id = 1", "", "valve_terminal.unit_id", "missing key", -1000, "[valve_terminal]"},

@@ -34,7 +34,7 @@ void BM_VirtualBus(benchmark::State& state) {
   hal::CanFrame f = frame(), g;
   test::AllocCounter::reset();
   test::AllocCounter::arm();
-  for (auto _ : state) {
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): the benchmark loop idiom
     for (int i = 0; i < batch; ++i) (void)bus.endpoint(0).send(f);
     bus.step(++t);
     while (bus.endpoint(1).receive(g)) benchmark::DoNotOptimize(g);
@@ -61,7 +61,7 @@ void BM_UdpTransport(benchmark::State& state) {
   std::int64_t got = 0;
   test::AllocCounter::reset();
   test::AllocCounter::arm();
-  for (auto _ : state) {
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): the benchmark loop idiom
     int sent = 0;
     for (int i = 0; i < batch; ++i) sent += a.send(f) == hal::SendResult::Sent;
     for (int k = 0; k < sent;) {
@@ -87,7 +87,7 @@ void BM_RobotLinkTick(benchmark::State& state) {
   const auto path = test::test_path(r.rcfg, 40);
   test::AllocCounter::reset();
   test::AllocCounter::arm();
-  for (auto _ : state) {
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): the benchmark loop idiom
     if (r.link.download_state() != drivers::DownloadState::Sending) (void)r.link.download_path(1, path);
     r.tick();
     r.seen.clear();
