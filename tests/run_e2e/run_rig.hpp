@@ -5,6 +5,7 @@
 // the `ovicut` binary run as a child process and commanded with `ovicut ctl`.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -83,8 +84,11 @@ inline void write_true_calibration(const config::CellConfig& cfg, const std::str
   if (!app::write_calib_json(path, f)) throw std::runtime_error("cannot write " + path);
 }
 
-// In a forked child: stdout and stderr to the file at path (async-signal-safe).
+// In a forked child: dies with the test (a test killed by ctest's timeout must
+// not leave a controller running), stdout and stderr to the file at path.
+// Async-signal-safe only.
 inline void redirect_output(const char* path, int mode) {
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
   const int fd = ::open(path, O_WRONLY | O_CREAT | O_CLOEXEC | mode, 0644);
   if (fd < 0) return;
   dup2(fd, 1);
