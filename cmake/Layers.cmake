@@ -1,8 +1,13 @@
-# ovicut_layer(NAME DIR [LINKS ...]): a static library from every .cpp below DIR.
+# ovicut_layer(NAME DIRS [LINKS ...]): a static library from every .cpp below
+# DIRS (one folder, or a list of folders).
 # Sources are globbed so that a module added in its own folder needs no edit here.
-function(ovicut_layer name dir)
+function(ovicut_layer name dirs)
   cmake_parse_arguments(L "" "" "LINKS;EXCLUDE" ${ARGN})
-  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
+  set(srcs)
+  foreach(dir IN LISTS dirs)
+    file(GLOB_RECURSE dir_srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
+    list(APPEND srcs ${dir_srcs})
+  endforeach()
   foreach(ex IN LISTS L_EXCLUDE)
     list(FILTER srcs EXCLUDE REGEX "${ex}")
   endforeach()

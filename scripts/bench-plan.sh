@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The plan benchmark of issue 5 (docs/benchmarks.md "cut plan"): installs the
+# The plan benchmark (docs/benchmarks.md "cut plan"): installs the
 # benchmark-only packages (PCL, hyperfine, time), builds in build/bench,
 # writes dense simulated scan folders (25 x 200,000 and 25 x 1,000,000 points
 # per carcass; kept between runs), then prints

@@ -5,6 +5,15 @@ set -euo pipefail
 root=${1:-$(cd "$(dirname "$0")/.." && pwd)}
 cd "$root"
 
+# app/ is cut by feature: every folder of app/ other than cli, main and
+# simulation is a feature of the controller, and may use the other features.
+shopt -s nullglob
+features=""
+for d in app/*/; do
+  d=${d%/}
+  case "$d" in app/cli|app/main|app/simulation) ;; *) features="$features $d" ;; esac
+done
+
 # layer folder -> the include prefixes it may use
 declare -A allowed=(
   [algo]="algo"
@@ -12,10 +21,11 @@ declare -A allowed=(
   [hal]="hal algo"
   [drivers]="drivers hal algo config"
   [sim]="sim drivers hal algo config"
-  [app/core]="app/core drivers hal algo config"
-  [app/cli]="app/cli app/core sim drivers hal algo config"
+  [app/simulation]="app/simulation $features sim drivers hal algo config"
+  [app/cli]="app/cli app/simulation $features sim drivers hal algo config"
   [app/main]="app/cli"
 )
+for f in $features; do allowed[$f]="$features drivers hal algo config"; done
 
 violations=0
 for layer in "${!allowed[@]}"; do
@@ -31,13 +41,14 @@ for layer in "${!allowed[@]}"; do
       for prefix in ${allowed[$layer]}; do
         [[ "$target" == "$prefix"/* ]] && ok=1
       done
-      # Only the simulator's commands may reach into sim/: `ovicut run`
-      # and the rest of the command line are the controller of a real cell.
-      if [ "$layer" = app/cli ] && [[ "$target" == sim/* ]]; then
+      # Only the simulator's commands may reach into sim/ (app/simulation is
+      # the simulated cell): `ovicut run` and the rest of the command line
+      # are the controller of a real cell.
+      if [ "$layer" = app/cli ] && { [[ "$target" == sim/* ]] || [[ "$target" == app/simulation/* ]]; }; then
         case "$file" in
-          app/cli/cmd_sim*|app/cli/sim_cell/*) ;;
+          app/cli/cmd_sim*) ;;
           *)
-            echo "$file:$lineno: only the simulator's commands (app/cli/cmd_sim*, app/cli/sim_cell/) may include \"$target\""
+            echo "$file:$lineno: only the simulator's commands (app/cli/cmd_sim*, app/simulation/) may include \"$target\""
             violations=$((violations + 1))
             continue ;;
         esac

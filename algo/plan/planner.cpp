@@ -12,7 +12,6 @@ namespace ovicut::plan {
 namespace {
 constexpr std::size_t kMaxSlabPoints = 200000;
 constexpr std::size_t kMaxNodes = 4096;
-constexpr std::size_t kMaxVia = 8;
 constexpr std::size_t kCut2TangentHalfWindow = 5;
 constexpr double kViaMarginMm = 10.0;
 constexpr std::array<int, 6> kHorizontalIds{1, 3, 4, 5, 6, 7};
@@ -31,7 +30,7 @@ Planner::Planner(const PlanParams& prm) : prm_(prm) {
     Cut& c = plan_.cuts[static_cast<std::size_t>(i)];
     c.id = i + 1;
     c.waypoints.reserve(prm.max_waypoints_per_cut);
-    c.via.reserve(kMaxVia);
+    c.via.reserve(kMaxTransitVias);
   }
 }
 

@@ -28,7 +28,10 @@ struct GrownBox {
   [[nodiscard]] bool segment_hits(const Vec3& a, const Vec3& b) const;
 };
 
-// Appends the via-points (at most 8) to `via` (must have room).
+// The most via-points one transit plans (the planner reserves this many).
+inline constexpr std::size_t kMaxTransitVias = 8;
+
+// Appends the via-points (at most kMaxTransitVias) to `via` (must have room).
 void plan_transit(const Vec3& retract, const Vec3& retract_out, const Vec3& approach, const Vec3& approach_out,
                   const GrownBox& box, double margin_mm, std::vector<ToolPose>& via);
 

@@ -8,10 +8,10 @@
 #include "algo/calib/robust.hpp"
 #include "app/cli/commands.hpp"
 #include "app/cli/exit_codes.hpp"
-#include "app/core/calib_files/atomic_file.hpp"
-#include "app/core/calib_files/calib_json.hpp"
-#include "app/core/calib_files/residual_svg.hpp"
-#include "app/core/calib_files/sample_file.hpp"
+#include "app/support/atomic_file.hpp"
+#include "app/calibration/calib_json.hpp"
+#include "app/calibration/residual_svg.hpp"
+#include "app/calibration/sample_file.hpp"
 
 namespace ovicut::cli {
 namespace {
@@ -75,11 +75,11 @@ int run_calibrate(const config::CellConfig& cfg, const CalibrateOptions& o) {
   file.date = app::format_iso8601_utc(std::chrono::system_clock::now());
   file.noise_rot_deg = noise_deg;
   file.noise_mm = noise_mm;
-  if (auto w = app::write_calib_json(o.out, file); !w) throw EnvironmentError(w.error());
+  if (auto w = app::write_calib_json(o.out, file); !w) throw EnvironmentError(w.error().what);
   if (!o.svg.empty()) {
     const std::string title = "ovicut calibrate (" + o.method + "): " + o.samples;
     if (auto w = app::write_file_atomically(o.svg, app::residual_svg(file, title)); !w)
-      throw EnvironmentError(w.error());
+      throw EnvironmentError(w.error().what);
   }
 
   std::printf("calibrate: method %s, %zu samples read, %zu used, %zu outliers\n", o.method.c_str(), samples->size(),

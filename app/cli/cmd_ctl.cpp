@@ -6,8 +6,8 @@
 
 #include "app/cli/commands.hpp"
 #include "app/cli/exit_codes.hpp"
-#include "app/core/control/control_client.hpp"
-#include "app/core/control/control_request.hpp"
+#include "app/control/control_client.hpp"
+#include "app/control/control_request.hpp"
 
 namespace ovicut::cli {
 namespace {

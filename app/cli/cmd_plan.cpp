@@ -10,13 +10,13 @@
 
 #include "app/cli/commands.hpp"
 #include "app/cli/exit_codes.hpp"
-#include "app/core/plan_files/atomic_write.hpp"
-#include "app/core/plan_files/calib_xy.hpp"
-#include "app/core/plan_files/plan_json.hpp"
-#include "app/core/plan_files/plan_params_from_config.hpp"
-#include "app/core/plan_files/plan_rapid.hpp"
-#include "app/core/plan_files/plan_svg.hpp"
-#include "app/core/scan_files/scan_folder.hpp"
+#include "app/support/atomic_file.hpp"
+#include "app/calibration/calib_json.hpp"
+#include "app/planning/plan_json.hpp"
+#include "app/planning/plan_params_from_config.hpp"
+#include "app/planning/plan_rapid.hpp"
+#include "app/planning/plan_svg.hpp"
+#include "app/scanning/scan_folder.hpp"
 #include "algo/plan/planner.hpp"
 
 namespace ovicut::cli {
@@ -29,7 +29,7 @@ int run_plan(const config::CellConfig& cfg, const PlanOptions& o) {
   };
   if (o.scans.empty() || o.calib.empty() || o.out.empty())
     throw InputError("plan: --scans, --calib and --out are required");
-  auto calib = app::read_calib_xy(o.calib);
+  auto calib = app::read_calib_json(o.calib);
   if (!calib) throw InputError(calib.error().what);
   const auto max_scans = static_cast<std::size_t>(cfg.capacity.max_scans);
   auto scans = app::read_poses(o.scans, max_scans);
@@ -63,9 +63,9 @@ int run_plan(const config::CellConfig& cfg, const PlanOptions& o) {
   }
   const plan::Plan& p = **result;
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (auto w = app::write_file_atomic(o.out, app::plan_json_text(p, ms)); !w) throw EnvironmentError(w.error().what);
+  if (auto w = app::write_file_atomically(o.out, app::plan_json_text(p, ms)); !w) throw EnvironmentError(w.error().what);
   if (!o.svg.empty()) {
-    if (auto w = app::write_file_atomic(o.svg, app::plan_svg_text(p, planner->filtered(), "ovicut plan: " + o.scans));
+    if (auto w = app::write_file_atomically(o.svg, app::plan_svg_text(p, planner->filtered(), "ovicut plan: " + o.scans));
         !w)
       throw EnvironmentError(w.error().what);
   }
@@ -74,7 +74,7 @@ int run_plan(const config::CellConfig& cfg, const PlanOptions& o) {
     ro.tool = cfg.cutter.tool;
     ro.speed_mm_s = cfg.cut_robot.speed_mm_s;
     ro.zone_mm = cfg.cut_robot.zone_mm;
-    if (auto w = app::write_file_atomic(o.rapid, app::plan_rapid_text(p, ro)); !w)
+    if (auto w = app::write_file_atomically(o.rapid, app::plan_rapid_text(p, ro)); !w)
       throw EnvironmentError(w.error().what);
   }
   if (tty) std::fprintf(stderr, "plan: %zu points in, %zu used, 7 cuts, %.1f ms\n", p.points_in, p.points_used, ms);

@@ -12,14 +12,15 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli/commands.hpp"
-#include "app/core/realtime/memory_lock.hpp"
+#include "app/runtime/memory_lock.hpp"
 #include "app/cli/exit_codes.hpp"
-#include "app/cli/sim_cell/sim_cell.hpp"
+#include "app/simulation/sim_cell.hpp"
 #include "algo/calib/so3.hpp"
-#include "app/core/calib_files/atomic_file.hpp"
-#include "app/core/calib_files/calib_json.hpp"
+#include "app/support/atomic_file.hpp"
+#include "app/calibration/calib_json.hpp"
 
 namespace ovicut::cli {
+using namespace ovicut::simulation;  // the simulated cell is this command's subject
 namespace {
 
 SimFault parse_fault(const std::string& arg) {
@@ -58,7 +59,7 @@ struct CalibSummary {
 
 double angle_deg(const Mat3& a, const Mat3& b) { return rad2deg(calib::so3_log(a.transpose() * b).norm()); }
 
-// The cell's calibration mode on the simulated cell (issue 6): an empty hook,
+// The cell's calibration mode on the simulated cell: an empty hook,
 // both robots and the scanner, then calib.json read back and checked as the
 // cell checks it before production.
 CalibSummary run_calibration_mode(const config::CellConfig& cfg, const SimRunOptions& base) {
@@ -86,7 +87,7 @@ CalibSummary run_calibration_mode(const config::CellConfig& cfg, const SimRunOpt
   c.result = cell.calibration_run().result();
   auto file = app::read_calib_json(c.file);
   if (!file) {
-    c.error = file.error();
+    c.error = file.error().what;
     return c;
   }
   if (auto v = app::check_validity(*file, cfg.calibration, std::chrono::system_clock::now()); !v) {
@@ -159,7 +160,7 @@ int run_sim(const config::CellConfig& cfg, const SimOptions& o) {
     return kExitOk;
   }
   // Before anything is reserved: memory resident from the start, the same
-  // from carcass to carcass (app/core/realtime/memory_lock.hpp).
+  // from carcass to carcass (app/runtime/memory_lock.hpp).
   if (auto m = app::lock_process_memory(); !m)
     std::fprintf(stderr, "ovicut sim: memory not locked: %s\n", m.error().c_str());
   SimRunOptions ro;
@@ -190,7 +191,7 @@ int run_sim(const config::CellConfig& cfg, const SimOptions& o) {
       std::fprintf(stderr, "ovicut sim: --calibrate: %s\n", calib.error.c_str());
       if (!o.report.empty()) {
         if (auto w = app::write_file_atomically(o.report, report_json(SimRunResult{}, calib)); !w)
-          throw EnvironmentError("ovicut sim: " + w.error());
+          throw EnvironmentError("ovicut sim: " + w.error().what);
       }
       return kExitFailed;
     }
@@ -220,7 +221,7 @@ int run_sim(const config::CellConfig& cfg, const SimOptions& o) {
   std::printf("  plans, calib.json and the journal are in %s/\n", o.out_dir.c_str());
   if (!o.report.empty()) {
     if (auto w = app::write_file_atomically(o.report, report_json(r, calib)); !w)
-      throw EnvironmentError("ovicut sim: " + w.error());
+      throw EnvironmentError("ovicut sim: " + w.error().what);
   }
   return r.ok ? kExitOk : kExitFailed;
 }

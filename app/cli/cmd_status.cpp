@@ -5,7 +5,7 @@
 
 #include "app/cli/commands.hpp"
 #include "app/cli/exit_codes.hpp"
-#include "app/core/status/status_file_reader.hpp"
+#include "app/status/status_file_reader.hpp"
 
 namespace ovicut::cli {
 

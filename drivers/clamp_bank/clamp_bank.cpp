@@ -40,24 +40,6 @@ const char* to_string(ClampFault f) {
   return "?";
 }
 
-const char* alarm_code(ClampFault f) {
-  switch (f) {
-    case ClampFault::None:
-      return "";
-    case ClampFault::StrokeTimeout:
-      return "CLAMP_TIMEOUT";
-    case ClampFault::SensorDisagree:
-      return "CLAMP_SENSOR_DISAGREE";
-    case ClampFault::PressureLow:
-      return "PRESSURE_LOW";
-    case ClampFault::SupplyLow:
-      return "SUPPLY_LOW";
-    case ClampFault::TerminalLost:
-      return "VALVE_TERMINAL_LOST";
-  }
-  return "";
-}
-
 ClampBank::ClampBank(const config::ValveTerminalConfig& cfg)
     : pulse_(hal::ms_to_ns(cfg.pulse_ms)),
       stroke_timeout_(hal::ms_to_ns(cfg.stroke_timeout_ms)),

@@ -54,9 +54,7 @@ enum class ClampFault : std::uint8_t { None, StrokeTimeout, SensorDisagree, Pres
 
 const char* to_string(ClampState s);
 const char* to_string(ClampFault f);
-// The stable alarm code of interfaces.md: CLAMP_TIMEOUT, CLAMP_SENSOR_DISAGREE,
-// PRESSURE_LOW, SUPPLY_LOW, VALVE_TERMINAL_LOST; "" for None.
-const char* alarm_code(ClampFault f);
+// The alarm each fault raises is the cell's business: app/safety/clamp_fault_alarm.hpp.
 
 class ClampBank {
  public:

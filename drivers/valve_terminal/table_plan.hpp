@@ -2,10 +2,13 @@
 // TablePlan<N>: the addresses one Modbus table contributes to the process
 // image, grouped at start-up into runs of consecutive addresses so that the
 // exchange needs one request per run (the default map: one per table).
-// Built once (may sort); index_of() and runs() are allocation-free.
+// Built once (may sort); find() and runs() are allocation-free. An address
+// that is not in the plan has no position: find() says so, and the exchange
+// resolves every signal's position at start-up, refusing an unknown one.
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 
 namespace ovicut::drivers {
 
@@ -18,12 +21,19 @@ struct TableRun {
 template <std::size_t N>
 class TablePlan {
  public:
-  void add(std::uint16_t address) {
-    if (n_ < N) addr_[n_++] = address;
+  // False (and the plan refuses to build) when more than N addresses are added.
+  bool add(std::uint16_t address) {
+    if (n_ == N) {
+      overflow_ = true;
+      return false;
+    }
+    addr_[n_++] = address;
+    return true;
   }
   // Sorts, removes duplicates, forms runs. Returns false when two signals
   // share an address and `unique` is asked (two coils on one address).
   bool build(bool unique) {
+    if (overflow_) return false;
     std::array<std::uint16_t, N> s{};  // insertion sort, dropping duplicates (N is small)
     std::size_t m = 0;
     bool dup = false;
@@ -52,11 +62,12 @@ class TablePlan {
     }
     return true;
   }
-  // Position of an address in the exchange buffer (addresses are unique after build).
-  [[nodiscard]] std::size_t index_of(std::uint16_t address) const {
+  // Position of an address in the exchange buffer (addresses are unique
+  // after build); nullopt for an address the plan does not hold.
+  [[nodiscard]] std::optional<std::size_t> find(std::uint16_t address) const {
     for (std::size_t i = 0; i < m_; ++i)
       if (sorted_[i] == address) return i;
-    return 0;
+    return std::nullopt;
   }
   [[nodiscard]] std::size_t size() const { return m_; }
   [[nodiscard]] std::size_t run_count() const { return runs_n_; }
@@ -66,6 +77,7 @@ class TablePlan {
   std::array<std::uint16_t, N> addr_{};
   std::array<std::uint16_t, N> sorted_{};
   std::size_t n_ = 0, m_ = 0;
+  bool overflow_ = false;
   std::array<TableRun, N> runs_{};
   std::size_t runs_n_ = 0;
 };

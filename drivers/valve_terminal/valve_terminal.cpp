@@ -1,10 +1,27 @@
 #include "drivers/valve_terminal/valve_terminal.hpp"
 
+#include <array>
 #include <stdexcept>
+#include <string>
 
 #include "hal/linux/libmodbus_master.hpp"
 
 namespace ovicut::drivers {
+namespace {
+
+template <std::size_t N, std::size_t K>
+void resolve(const TablePlan<N>& plan, const std::array<std::uint16_t, K>& addresses, std::array<std::size_t, K>& ix,
+             const char* what) {
+  for (std::size_t k = 0; k < K; ++k) {
+    const auto at = plan.find(addresses[k]);
+    if (!at)
+      throw std::invalid_argument("valve_terminal.map: " + std::string(what) + " address " +
+                                  std::to_string(addresses[k]) + " has no place in the exchange");
+    ix[k] = *at;
+  }
+}
+
+}  // namespace
 
 ValveTerminal::ValveTerminal(hal::ModbusMaster& master, const config::ValveTerminalConfig& cfg,
                              const config::CarcassIdConfig& carcass_id, const hal::Clock& clock)
@@ -21,14 +38,23 @@ ValveTerminal::ValveTerminal(hal::ModbusMaster& master, const config::ValveTermi
     throw std::invalid_argument("valve_terminal: poll_period_ms, heartbeat_period_ms and stale_ms must be > 0");
   if (cfg.heartbeat_period_ms >= 1000)
     throw std::invalid_argument("valve_terminal: heartbeat_period_ms must be < 1000 (the terminal's watchdog is 1 s)");
-  for (auto a : {m.clamp1_closed, m.clamp1_opened, m.clamp2_closed, m.clamp2_opened, m.carcass_present, m.estop_ok,
-                 m.guard_ok, m.cutter_running})
-    di_plan_.add(a);
-  for (auto a : {m.supply_pressure, m.clamp1_pressure, m.clamp2_pressure}) ir_plan_.add(a);
-  for (auto a : {m.clamp1_close, m.clamp1_open, m.clamp2_close, m.clamp2_open, m.cutter_on}) coil_plan_.add(a);
-  di_plan_.build(false);
-  ir_plan_.build(false);
+  const std::array<std::uint16_t, kDiSignals> di{m.clamp1_closed,   m.clamp1_opened, m.clamp2_closed,
+                                                 m.clamp2_opened,   m.carcass_present, m.estop_ok,
+                                                 m.guard_ok,        m.cutter_running};
+  const std::array<std::uint16_t, kIrSignals> ir{m.supply_pressure, m.clamp1_pressure, m.clamp2_pressure};
+  const std::array<std::uint16_t, kCoilSignals> coil{m.clamp1_close, m.clamp1_open, m.clamp2_close, m.clamp2_open,
+                                                     m.cutter_on};
+  for (auto a : di) (void)di_plan_.add(a);
+  for (auto a : ir) (void)ir_plan_.add(a);
+  for (auto a : coil) (void)coil_plan_.add(a);
+  if (!di_plan_.build(false) || !ir_plan_.build(false))
+    throw std::invalid_argument("valve_terminal.map: more inputs than the exchange holds");
   if (!coil_plan_.build(true)) throw std::invalid_argument("valve_terminal.map: two coils share one address");
+  // Every signal's position in the exchange, resolved once: the cycle never
+  // looks an address up, and an address without a position stops start-up.
+  resolve(di_plan_, di, di_ix_, "input");
+  resolve(ir_plan_, ir, ir_ix_, "input register");
+  resolve(coil_plan_, coil, coil_ix_, "coil");
   if (read_carcass_id_ && carcass_register_ == m.heartbeat)
     throw std::invalid_argument("carcass_id.register_address: is the heartbeat register");
   master_.set_response_timeout(hal::ms_to_ns(cfg.response_timeout_ms));
@@ -109,22 +135,22 @@ hal::ModbusStatus ValveTerminal::exchange(hal::Nanos now, bool check_output_age)
     if (auto s = master_.read_holding_registers(carcass_register_, std::span(&carcass, 1)); !s) return failed(s);
   }
 
-  auto di = [&](std::uint16_t a) { return di_buf_[di_plan_.index_of(a)] != 0; };
-  auto ir = [&](std::uint16_t a) { return ir_buf_[ir_plan_.index_of(a)]; };
+  auto di = [&](std::size_t k) { return di_buf_[di_ix_[k]] != 0; };
+  auto ir = [&](std::size_t k) { return ir_buf_[ir_ix_[k]]; };
   VtInputs v{};
   v.valid = true;
   v.stamp = now;
-  v.clamp_closed[0] = di(m.clamp1_closed);
-  v.clamp_open[0] = di(m.clamp1_opened);
-  v.clamp_closed[1] = di(m.clamp2_closed);
-  v.clamp_open[1] = di(m.clamp2_opened);
-  v.carcass_present = di(m.carcass_present);
-  v.estop_ok = di(m.estop_ok);
-  v.guard_ok = di(m.guard_ok);
-  v.cutter_running = di(m.cutter_running);
-  v.supply_kpa = ir(m.supply_pressure);
-  v.clamp_kpa[0] = ir(m.clamp1_pressure);
-  v.clamp_kpa[1] = ir(m.clamp2_pressure);
+  v.clamp_closed[0] = di(0);
+  v.clamp_open[0] = di(1);
+  v.clamp_closed[1] = di(2);
+  v.clamp_open[1] = di(3);
+  v.carcass_present = di(4);
+  v.estop_ok = di(5);
+  v.guard_ok = di(6);
+  v.cutter_running = di(7);
+  v.supply_kpa = ir(0);
+  v.clamp_kpa[0] = ir(1);
+  v.clamp_kpa[1] = ir(2);
   v.carcass_id = carcass;
   last_ = v;
   in_.write(v);
@@ -140,11 +166,11 @@ hal::ModbusStatus ValveTerminal::exchange(hal::Nanos now, bool check_output_age)
       o = VtOutputs{};  // the cycle has stopped: switch everything off
     }
   }
-  coil_buf_[coil_plan_.index_of(m.clamp1_close)] = o.clamp_close[0] ? 1 : 0;
-  coil_buf_[coil_plan_.index_of(m.clamp1_open)] = o.clamp_open[0] ? 1 : 0;
-  coil_buf_[coil_plan_.index_of(m.clamp2_close)] = o.clamp_close[1] ? 1 : 0;
-  coil_buf_[coil_plan_.index_of(m.clamp2_open)] = o.clamp_open[1] ? 1 : 0;
-  coil_buf_[coil_plan_.index_of(m.cutter_on)] = o.cutter_on ? 1 : 0;
+  coil_buf_[coil_ix_[0]] = o.clamp_close[0] ? 1 : 0;
+  coil_buf_[coil_ix_[1]] = o.clamp_open[0] ? 1 : 0;
+  coil_buf_[coil_ix_[2]] = o.clamp_close[1] ? 1 : 0;
+  coil_buf_[coil_ix_[3]] = o.clamp_open[1] ? 1 : 0;
+  coil_buf_[coil_ix_[4]] = o.cutter_on ? 1 : 0;
   for (std::size_t r = 0; r < coil_plan_.run_count(); ++r) {
     const auto& run = coil_plan_.run(r);
     if (auto s =

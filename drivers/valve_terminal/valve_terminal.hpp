@@ -91,9 +91,14 @@ class ValveTerminal {
   const hal::Clock& clock_;
   hal::Nanos poll_, heartbeat_period_, stale_;
 
-  TablePlan<8> di_plan_;
-  TablePlan<3> ir_plan_;
-  TablePlan<5> coil_plan_;
+  static constexpr std::size_t kDiSignals = 8, kIrSignals = 3, kCoilSignals = 5;
+  TablePlan<kDiSignals> di_plan_;
+  TablePlan<kIrSignals> ir_plan_;
+  TablePlan<kCoilSignals> coil_plan_;
+  // Position of each signal in the buffers, in the order of the map's keys.
+  std::array<std::size_t, kDiSignals> di_ix_{};
+  std::array<std::size_t, kIrSignals> ir_ix_{};
+  std::array<std::size_t, kCoilSignals> coil_ix_{};
   std::array<std::uint8_t, 8> di_buf_{};
   std::array<std::uint16_t, 3> ir_buf_{};
   std::array<std::uint8_t, 5> coil_buf_{};

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "algo/kinematics/opw.hpp"
+#include "config/capacities.hpp"
 #include "drivers/robot_link/wire_pose.hpp"
 
 namespace ovicut::sim {
@@ -26,7 +27,7 @@ RobotSimConfig RobotSimConfig::scanning(const config::CellConfig& c) {
   s.calib_noise_deg = c.calibration.noise_rot_deg;
   s.default_joint_speed_rad_s = deg2rad(c.sim.robot_speed_deg_s);
   s.seed = c.sim.seed * 2 + 1;
-  s.max_waypoints = static_cast<std::size_t>(c.capacity.max_waypoints_per_cut);
+  s.max_waypoints = config::robot_path_points(c.capacity);
   return s;
 }
 
@@ -40,7 +41,7 @@ RobotSimConfig RobotSimConfig::cutting(const config::CellConfig& c) {
   s.tool = c.cutter.tool;
   s.default_joint_speed_rad_s = deg2rad(c.sim.robot_speed_deg_s);
   s.seed = c.sim.seed * 2 + 2;
-  s.max_waypoints = static_cast<std::size_t>(c.capacity.max_waypoints_per_cut);
+  s.max_waypoints = config::robot_path_points(c.capacity);
   return s;
 }
 

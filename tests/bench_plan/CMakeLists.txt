@@ -1,4 +1,4 @@
-# The plan benchmark of issue 5 (docs/benchmarks.md "cut plan"). Not
+# The plan benchmark (docs/benchmarks.md "cut plan"). Not
 # registered with ctest: scripts/bench-plan.sh generates the dense scan
 # folders and runs it, with hyperfine on `ovicut plan` and /usr/bin/time for
 # the peak memory of each carcass. Excluded from the default build (the

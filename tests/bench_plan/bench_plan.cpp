@@ -1,4 +1,4 @@
-// The plan benchmark of issue 5 (docs/benchmarks.md "cut plan"): on one
+// The plan benchmark (docs/benchmarks.md "cut plan"): on one
 // carcass's scan folder, in one run,
 //   - the streaming bound: every scan file read once (read(2) into a buffer),
 //     every point moved into {O2} and written once to a pre-faulted array,
@@ -34,9 +34,9 @@
 #include "algo/cloud/rigid.hpp"
 #include "algo/plan/landmarks.hpp"
 #include "algo/plan/planner.hpp"
-#include "app/core/plan_files/calib_xy.hpp"
-#include "app/core/plan_files/plan_params_from_config.hpp"
-#include "app/core/scan_files/scan_folder.hpp"
+#include "app/calibration/calib_json.hpp"
+#include "app/planning/plan_params_from_config.hpp"
+#include "app/scanning/scan_folder.hpp"
 #include "config/loader.hpp"
 #ifdef OVICUT_BENCH_HAVE_PCL
 #include "pcl_pipeline.hpp"
@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
   if (calib_file.empty() || dirs.empty())
     fail("usage: bench_plan --calib calib.json [--config FILE] [--reps R] DIR...");
   const config::CellConfig cfg = config_file.empty() ? config::load_embedded_sim() : config::load_file(config_file);
-  auto calib = app::read_calib_xy(calib_file);
+  auto calib = app::read_calib_json(calib_file);
   if (!calib) fail(calib.error().what);
   const plan::PlanParams prm = app::plan_params_from_config(cfg, calib->Y);
   cloud::CropSet crop;

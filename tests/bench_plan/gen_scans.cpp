@@ -1,4 +1,4 @@
-// Writes dense simulated scan folders for the plan benchmark (issue 5,
+// Writes dense simulated scan folders for the plan benchmark (
 // docs/benchmarks.md "cut plan"): OUT/calib.json (the simulator's true X and
 // Y) and OUT/c1 .. OUT/cK, each one random carcass scanned from the
 // configured 25 poses, every scan exactly N points (binary PLY, float x y z).
@@ -26,7 +26,7 @@
 #include <thread>
 #include <vector>
 
-#include "app/core/calib_files/calib_json.hpp"
+#include "app/calibration/calib_json.hpp"
 #include "config/loader.hpp"
 #include "sim/carcass/carcass_model.hpp"
 #include "sim/scanner/scan_folder_writer.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// The PCL 1.13 reference pipeline of the plan benchmark (issue 5): the same
+// The PCL 1.13 reference pipeline of the plan benchmark: the same
 // stages as `ovicut plan` on the same files, with the library's own classes:
 // read (pcl::PLYReader, two threads), merge (pcl::transformPointCloud into
 // {O2}, concatenated), voxel grid (pcl::VoxelGrid, leaf 2 mm), statistical

@@ -1,4 +1,4 @@
-# Calibration (issue 3): solvers, simulator, files, command.
+# Calibration: solvers, simulator, files, command.
 # The generator's sources are compiled in (it needs only ovicut_algo), so the
 # solver tests do not depend on the rest of the simulator library.
 set(calib_sim_sources ${PROJECT_SOURCE_DIR}/sim/calib/calib_samples.cpp ${PROJECT_SOURCE_DIR}/sim/calib/sample_file_writer.cpp)

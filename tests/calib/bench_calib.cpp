@@ -1,4 +1,4 @@
-// Calibration benchmark (issue 3): the accuracy table (paper, robust and the
+// Calibration benchmark: the accuracy table (paper, robust and the
 // maximum-likelihood reference on simulated cells) printed as markdown, then
 // the solve-time benchmarks (Google Benchmark).
 //   calib_bench [--cells=N] [--no-accuracy] [benchmark flags]

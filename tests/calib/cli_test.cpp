@@ -8,7 +8,7 @@
 
 #include "app/cli/commands.hpp"
 #include "app/cli/exit_codes.hpp"
-#include "app/core/calib_files/calib_json.hpp"
+#include "app/calibration/calib_json.hpp"
 #include "sim/calib/calib_samples.hpp"
 #include "sim/calib/sample_file_writer.hpp"
 

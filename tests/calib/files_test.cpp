@@ -4,13 +4,17 @@
 
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
-#include "app/core/calib_files/calib_json.hpp"
-#include "app/core/calib_files/residual_svg.hpp"
-#include "app/core/calib_files/sample_file.hpp"
+#include "app/calibration/calib_json.hpp"
+#include "app/calibration/residual_svg.hpp"
+#include "app/calibration/sample_file.hpp"
 
 namespace ovicut::app {
 namespace {
@@ -151,20 +155,78 @@ TEST(CalibFiles, CalibJsonRoundTripAndAtomicWrite) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(CalibFiles, CalibJsonRefusals) {
-  EXPECT_EQ(parse_calib_json("{\n \"X\": [1,2\n", "c.json").error().rfind("c.json:", 0), 0u);
+// One reader, one tolerance: every command (`plan`, `run`, `sim`, the cell)
+// reads calib.json through parse_calib_json, so this table is what each of
+// them accepts and refuses (docs/calibration.md, "calib.json").
+struct Borderline {
+  const char* name;
+  std::string X;     // the X matrix's text; Y is the identity
+  const char* want;  // "" accepted, else the start of the error after "c.json:"
+};
+
+std::string with_x(const std::string& x) {
+  return "{\"X\": " + x + ",\n \"Y\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}";
+}
+
+std::string rot_x(double a, int decimals) {
+  char buf[400];
+  const double c = std::cos(a), s = std::sin(a);
+  std::snprintf(buf, sizeof buf, "[[1,0,0,10],[0,%.*f,%.*f,0],[0,%.*f,%.*f,0],[0,0,0,1]]", decimals, c, decimals, -s,
+                decimals, s, decimals, c);
+  return buf;
+}
+
+TEST(CalibFiles, CalibJsonBorderlineTable) {
+  const std::vector<Borderline> table = {
+      {"exact identity", "[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]", ""},
+      {"printed with 4 decimals", rot_x(0.3, 4), ""},
+      {"printed with 6 decimals", rot_x(0.3, 6), ""},
+      {"scale off by 4e-4 (inside 1e-3)", "[[1.0002,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]", ""},
+      {"scale off by 2e-3 (outside 1e-3)", "[[1.001,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]",
+       "1: X: rotation is not orthonormal"},
+      {"reflection", "[[-1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]", "1: X: rotation is not orthonormal"},
+      {"last row off by 1e-6", "[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0.000001,1]]", "1: X: last row is not 0,0,0,1"},
+      {"3 x 4", "[[1,0,0,0],[0,1,0,0],[0,0,1,0]]", "1: X: expected a 4 x 4 array"},
+      {"string element", "[[1,0,0,\"0\"],[0,1,0,0],[0,0,1,0],[0,0,0,1]]", "1: X: expected a number"},
+      {"huge (not finite as double)", "[[1,0,0,1e999],[0,1,0,0],[0,0,1,0],[0,0,0,1]]", "1: not valid JSON"},
+  };
+  for (const auto& b : table) {
+    auto r = parse_calib_json(with_x(b.X), "c.json");
+    if (std::string(b.want).empty()) {
+      ASSERT_TRUE(r) << b.name << ": " << r.error().what;
+      // Re-orthonormalised: the rotation in use is a rotation.
+      EXPECT_LT((r->X.R.transpose() * r->X.R - Mat3::Identity()).cwiseAbs().maxCoeff(), 1e-12) << b.name;
+      EXPECT_NEAR(r->X.R.determinant(), 1.0, 1e-12) << b.name;
+    } else {
+      ASSERT_FALSE(r) << b.name;
+      EXPECT_EQ(r.error().what.rfind(std::string("c.json:") + b.want, 0), 0u) << b.name << ": " << r.error().what;
+    }
+  }
+}
+
+TEST(CalibFiles, CalibJsonRefusalsNameLineAndKey) {
+  EXPECT_EQ(parse_calib_json("{\n \"X\": [1,2\n", "c.json").error().what.rfind("c.json:3: not valid JSON", 0), 0u);
   auto e1 = parse_calib_json("{\"Y\": []}", "c.json");
   ASSERT_FALSE(e1);
-  EXPECT_EQ(e1.error(), "c.json: X: missing");
+  EXPECT_EQ(e1.error().what, "c.json:1: X: missing");
   auto e2 = parse_calib_json(
-      R"({"X": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], "Y": [[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]})", "c.json");
+      "{\"X\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],\n\"Y\": [[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}", "c.json");
   ASSERT_FALSE(e2);
-  EXPECT_NE(e2.error().find("c.json: Y: rotation"), std::string::npos) << e2.error();
+  EXPECT_EQ(e2.error().what, "c.json:2: Y: rotation is not orthonormal with determinant +1");
+  auto e3 = parse_calib_json(
+      "{\"X\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], \"Y\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],\n"
+      "\"samples\": 2.5}",
+      "c.json");
+  ASSERT_FALSE(e3);
+  EXPECT_EQ(e3.error().what, "c.json:2: samples: expected a whole number");
   auto ok = parse_calib_json(
       R"({"X": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], "Y": [[1,0,0,5],[0,1,0,0],[0,0,1,0],[0,0,0,1]], "extra": 1})",
       "c.json");
-  ASSERT_TRUE(ok) << ok.error();
+  ASSERT_TRUE(ok) << ok.error().what;
   EXPECT_EQ(ok->Y.t.x(), 5);
+  auto missing = read_calib_json("/nonexistent/calib.json");
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error().what.rfind("/nonexistent/calib.json: ", 0), 0u) << missing.error().what;
 }
 
 TEST(CalibFiles, ValidityCheck) {

@@ -10,7 +10,7 @@
 #include "algo/calib/paper.hpp"
 #include "algo/calib/residual_model.hpp"
 #include "algo/calib/robust.hpp"
-#include "app/core/calib_files/sample_file.hpp"
+#include "app/calibration/sample_file.hpp"
 
 namespace ovicut::calib {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <cstring>
 
-#include "app/core/cell/interlocks.hpp"
+#include "app/safety/interlocks.hpp"
 
 using namespace ovicut::app;
 

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "app/core/cell/packml.hpp"
+#include "app/cell/packml.hpp"
 
 using namespace ovicut::app;
 

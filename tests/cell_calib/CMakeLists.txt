@@ -1,8 +1,8 @@
-# The cell's calibration mode (issue 6) on the simulated cell: C1, the sequence,
+# The cell's calibration mode on the simulated cell: C1, the sequence,
 # the solve and calib.json, refusals, and no allocation in the cycle.
-ovicut_test(cell_calib_mode_test SOURCES calib_mode_test.cpp LINKS ovicut_cli LABELS sim)
-ovicut_test(cell_calib_poses_test SOURCES calib_poses_test.cpp LINKS ovicut_cli LABELS unit)
-ovicut_test(cell_calib_alloc_test SOURCES calib_alloc_test.cpp LINKS ovicut_cli ovicut_test_support LABELS sim)
+ovicut_test(cell_calib_mode_test SOURCES calib_mode_test.cpp LINKS ovicut_app_sim LABELS sim)
+ovicut_test(cell_calib_poses_test SOURCES calib_poses_test.cpp LINKS ovicut_app_sim LABELS unit)
+ovicut_test(cell_calib_alloc_test SOURCES calib_alloc_test.cpp LINKS ovicut_app_sim ovicut_test_support LABELS sim)
 
 # `ovicut sim --calibrate --carcasses 1`: calibration mode, then production with its result.
 add_test(NAME cell_calib_sim_cli

@@ -1,5 +1,5 @@
 // No heap allocation in the control cycle over a whole calibration run
-// (issue 6): 20 pose pairs, both robots, the scanner, the solve handed to
+//: 20 pose pairs, both robots, the scanner, the solve handed to
 // the worker's thread. Counted at the malloc level on the cycle's thread only
 // (the worker, render and I/O threads beside it may allocate).
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <filesystem>
 
 #include "alloc_counter.hpp"
-#include "app/cli/sim_cell/sim_cell.hpp"
+#include "app/simulation/sim_cell.hpp"
 #include "config/loader.hpp"
 
 using namespace ovicut;
@@ -23,15 +23,15 @@ TEST(CalibrationAllocation, NoneInTheCycleOverACalibrationRun) {
   const auto cfg = config::load_embedded_sim();
   const auto dir = std::filesystem::temp_directory_path() / ("ovicut-calib-alloc-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  cli::SimRunOptions o;
+  simulation::SimRunOptions o;
   o.calibrate = true;
   o.carcasses = 0;
-  o.valve_terminal = cli::SimValveTerminal::InProcess;
+  o.valve_terminal = simulation::SimValveTerminal::InProcess;
   o.progress = false;
   o.calibration_file = (dir / "calib.json").string();
   o.before_cycle = arm;
   o.after_cycle = disarm;
-  cli::SimCell sim(cfg, o);
+  simulation::SimCell sim(cfg, o);
   test::AllocCounter::reset();
   const auto r = sim.run();
   EXPECT_EQ(r.end_state, "Complete");

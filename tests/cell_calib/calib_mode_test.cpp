@@ -1,4 +1,4 @@
-// The cell's calibration mode (issue 6) on the simulated cell: the robots,
+// The cell's calibration mode on the simulated cell: the robots,
 // the scanner and the solver as in production, the interlock table in
 // Mode::Calibration (C1), the InterlockMonitor watching the plant.
 #include <gtest/gtest.h>
@@ -10,8 +10,8 @@
 #include <string>
 
 #include "algo/calib/so3.hpp"
-#include "app/cli/sim_cell/sim_cell.hpp"
-#include "app/core/calib_files/calib_json.hpp"
+#include "app/simulation/sim_cell.hpp"
+#include "app/calibration/calib_json.hpp"
 #include "config/loader.hpp"
 
 using namespace ovicut;
@@ -25,11 +25,11 @@ std::string scratch(const std::string& name) {
   return dir.string();
 }
 
-cli::SimRunOptions calib_options(const std::string& file) {
-  cli::SimRunOptions o;
+simulation::SimRunOptions calib_options(const std::string& file) {
+  simulation::SimRunOptions o;
   o.calibrate = true;
   o.carcasses = 0;  // an empty hook
-  o.valve_terminal = cli::SimValveTerminal::InProcess;
+  o.valve_terminal = simulation::SimValveTerminal::InProcess;
   o.progress = false;
   o.calibration_file = file;
   return o;
@@ -38,7 +38,7 @@ cli::SimRunOptions calib_options(const std::string& file) {
 // What the controller saw of the robots over the run.
 struct MotionWatch {
   std::uint64_t steps = 0, scan_moving = 0, cut_moving = 0, both_moving = 0, calibrating = 0;
-  void operator()(cli::SimCell& s) {
+  void operator()(simulation::SimCell& s) {
     ++steps;
     const bool a = s.cell().scan_link().status().moving, c = s.cell().cut_link().status().moving;
     scan_moving += a ? 1 : 0;
@@ -66,8 +66,8 @@ TEST(CellCalibration, RecoversXAndYOnTheSimulatedCell) {
   const std::string dir = scratch("recover");
   auto o = calib_options(dir + "/calib.json");
   auto watch = std::make_shared<MotionWatch>();
-  o.on_step = [watch](cli::SimCell& s) { (*watch)(s); };
-  cli::SimCell sim(cfg, o);
+  o.on_step = [watch](simulation::SimCell& s) { (*watch)(s); };
+  simulation::SimCell sim(cfg, o);
   const auto r = sim.run();
   EXPECT_EQ(r.end_state, "Complete");
   EXPECT_EQ(r.interlock_violations, 0u);
@@ -122,8 +122,8 @@ TEST(CellCalibration, RefusedWithACarcassOnTheHook) {
   auto o = calib_options(dir + "/calib.json");
   o.carcasses = 1;  // a carcass hangs on the hook
   auto watch = std::make_shared<MotionWatch>();
-  o.on_step = [watch](cli::SimCell& s) { (*watch)(s); };
-  cli::SimCell sim(cfg, o);
+  o.on_step = [watch](simulation::SimCell& s) { (*watch)(s); };
+  simulation::SimCell sim(cfg, o);
   const auto r = sim.run();
   EXPECT_EQ(r.end_state, "Stopped");
   EXPECT_TRUE(sim.cell().alarms().active(app::AlarmCode::InterlockRefused));
@@ -144,8 +144,8 @@ TEST(CellCalibration, TooShortAPoseListIsRefused) {
   const std::string dir = scratch("short");
   auto o = calib_options(dir + "/calib.json");
   auto watch = std::make_shared<MotionWatch>();
-  o.on_step = [watch](cli::SimCell& s) { (*watch)(s); };
-  cli::SimCell sim(cfg, o);
+  o.on_step = [watch](simulation::SimCell& s) { (*watch)(s); };
+  simulation::SimCell sim(cfg, o);
   const auto r = sim.run();
   EXPECT_EQ(r.end_state, "Stopped");
   EXPECT_TRUE(sim.cell().alarms().active(app::AlarmCode::CalibrationInvalid));
@@ -171,7 +171,7 @@ TEST(CellCalibration, DegenerateSetSavesNothing) {
   const std::string file = dir + "/calib.json";
   { std::ofstream(file) << "previous calibration\n"; }
   auto o = calib_options(file);
-  cli::SimCell sim(cfg, o);
+  simulation::SimCell sim(cfg, o);
   const auto r = sim.run();
   EXPECT_EQ(r.end_state, "Stopped");
   EXPECT_EQ(r.interlock_violations, 0u);

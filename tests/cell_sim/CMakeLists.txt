@@ -1,8 +1,8 @@
 # Hardware-in-the-loop tests of the whole cell on virtual buses.
-ovicut_test(cell_sim_cycle_test SOURCES full_cycle_test.cpp LINKS ovicut_cli LABELS sim)
-ovicut_test(cell_sim_fault_test SOURCES fault_matrix_test.cpp LINKS ovicut_cli LABELS sim)
-ovicut_test(cell_sim_alloc_test SOURCES cycle_alloc_test.cpp LINKS ovicut_cli ovicut_test_support LABELS sim)
-ovicut_test(cell_sim_recovery_test SOURCES crash_recovery_test.cpp LINKS ovicut_cli LABELS sim)
+ovicut_test(cell_sim_cycle_test SOURCES full_cycle_test.cpp LINKS ovicut_app_sim LABELS sim)
+ovicut_test(cell_sim_fault_test SOURCES fault_matrix_test.cpp LINKS ovicut_app_sim LABELS sim)
+ovicut_test(cell_sim_alloc_test SOURCES cycle_alloc_test.cpp LINKS ovicut_app_sim ovicut_test_support LABELS sim)
+ovicut_test(cell_sim_recovery_test SOURCES crash_recovery_test.cpp LINKS ovicut_app_sim LABELS sim)
 target_compile_definitions(cell_sim_recovery_test PRIVATE OVICUT_BINARY="$<TARGET_FILE:ovicut>")
 add_dependencies(cell_sim_recovery_test ovicut)
 

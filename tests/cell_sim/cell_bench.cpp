@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "app/cli/sim_cell/sim_cell.hpp"
+#include "app/simulation/sim_cell.hpp"
 #include "config/loader.hpp"
 
 using namespace ovicut;
@@ -43,13 +43,13 @@ int main(int argc, char** argv) {
 
   // 1. Simulated time, in process: compute time per cycle and time per step.
   {
-    cli::SimRunOptions o;
+    simulation::SimRunOptions o;
     o.carcasses = static_cast<std::uint32_t>(carcasses);
-    o.valve_terminal = cli::SimValveTerminal::InProcess;
+    o.valve_terminal = simulation::SimValveTerminal::InProcess;
     o.progress = false;
     std::map<std::string, double> step_s;
-    o.on_step = [&](cli::SimCell& s) { step_s[app::cycle_step(s.phase())] += period_s; };
-    cli::SimCell sim(cfg, o);
+    o.on_step = [&](simulation::SimCell& s) { step_s[app::cycle_step(s.phase())] += period_s; };
+    simulation::SimCell sim(cfg, o);
     sim.measure_steps = true;
     const auto r = sim.run();
     const Stats c = stats(r.step_compute_us);
@@ -74,22 +74,22 @@ int main(int argc, char** argv) {
   // 2. Real time: the period's jitter (lateness of each cycle's start
   // against its deadline), TCP valve terminal as in `ovicut sim --realtime`.
   if (rt_seconds > 0) {
-    cli::SimRunOptions o;
+    simulation::SimRunOptions o;
     o.carcasses = 1;
-    o.valve_terminal = cli::SimValveTerminal::Tcp;
+    o.valve_terminal = simulation::SimValveTerminal::Tcp;
     o.realtime = true;
     o.progress = false;
     o.max_sim_s_per_carcass = rt_seconds;
     std::vector<double> interval_us;
     interval_us.reserve(static_cast<std::size_t>(rt_seconds / period_s) + 16);
     auto last = std::chrono::steady_clock::time_point{};
-    o.on_step = [&](cli::SimCell&) {
+    o.on_step = [&](simulation::SimCell&) {
       const auto now = std::chrono::steady_clock::now();
       if (last.time_since_epoch().count() != 0)
         interval_us.push_back(std::chrono::duration<double, std::micro>(now - last).count());
       last = now;
     };
-    cli::SimCell sim(cfg, o);
+    simulation::SimCell sim(cfg, o);
     (void)sim.run();
     std::vector<double> dev;
     dev.reserve(interval_us.size());

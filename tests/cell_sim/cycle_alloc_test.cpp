@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "alloc_counter.hpp"
-#include "app/core/realtime/memory_lock.hpp"
+#include "app/runtime/memory_lock.hpp"
 #include "sim_fixture.hpp"
 
 using namespace ovicut;
@@ -20,13 +20,13 @@ void disarm() { test::AllocCounter::disarm_this_thread(); }
 TEST(CycleAllocation, NoneOverWholeCarcassCycles) {
   if (!test::AllocCounter::available()) GTEST_SKIP() << "malloc counting unavailable under sanitizers";
   const auto cfg = config::load_embedded_sim();
-  cli::SimRunOptions o;
+  simulation::SimRunOptions o;
   o.carcasses = 2;
-  o.valve_terminal = cli::SimValveTerminal::InProcess;
+  o.valve_terminal = simulation::SimValveTerminal::InProcess;
   o.progress = false;
   o.before_cycle = arm;
   o.after_cycle = disarm;
-  cli::SimCell sim(cfg, o);
+  simulation::SimCell sim(cfg, o);
   test::AllocCounter::reset();
   const auto r = sim.run();
   ASSERT_EQ(r.carcasses.size(), 2u) << r.end_state;
@@ -47,20 +47,20 @@ TEST(CycleMemory, PeakAfterCarcassTwentyEqualsCarcassOne) {
   if (!test::AllocCounter::available()) GTEST_SKIP() << "sanitizer shadow memory distorts the process's peak";
   if (auto m = app::lock_process_memory(); !m) GTEST_SKIP() << "cannot lock memory here: " << m.error();
   const auto cfg = config::load_embedded_sim();
-  cli::SimRunOptions o;
+  simulation::SimRunOptions o;
   o.carcasses = 20;
-  o.valve_terminal = cli::SimValveTerminal::InProcess;
+  o.valve_terminal = simulation::SimValveTerminal::InProcess;
   o.progress = false;
   std::vector<long> peak_kb;  // after each carcass
   std::size_t seen = 0;
-  o.on_step = [&](cli::SimCell& s) {
+  o.on_step = [&](simulation::SimCell& s) {
     const std::size_t done = s.cell().carcasses_completed();
     if (done > seen) {
       seen = done;
       peak_kb.push_back(test::vm_hwm_kb());
     }
   };
-  cli::SimCell sim(cfg, o);
+  simulation::SimCell sim(cfg, o);
   const auto r = sim.run();
   ASSERT_EQ(r.carcasses.size(), 20u) << r.end_state;
   for (const auto& c : r.carcasses) EXPECT_TRUE(c.completed) << "carcass " << c.id;

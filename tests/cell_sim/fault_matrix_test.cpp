@@ -66,13 +66,13 @@ struct Case {
 std::vector<Case> cases() {
   std::vector<Case> out;
 #ifdef OVICUT_SANITIZED
-  for (const auto& f : cli::sim_fault_names()) {
+  for (const auto& f : simulation::sim_fault_names()) {
     if (f != "calibration_expired") out.push_back({f, app::Phase::ScanMove});
   }
 #else
   const app::Phase phases[] = {app::Phase::Clamp,  app::Phase::ScanMove,  app::Phase::Plan,
                                app::Phase::CutRun, app::Phase::Sterilise, app::Phase::Unclamp};
-  for (const auto& f : cli::sim_fault_names()) {
+  for (const auto& f : simulation::sim_fault_names()) {
     if (f == "calibration_expired") continue;  // not a plant fault: FaultMatrix.CalibrationExpired
     for (auto p : phases) out.push_back({f, p});
   }
@@ -86,13 +86,13 @@ TEST_P(FaultMatrix, EndsDocumented) {
   const Case c = GetParam();
   const auto cfg = config::load_embedded_sim();
   const auto dir = test::scratch_dir("fault-" + c.fault + "-" + app::to_string(c.phase));
-  cli::SimRunOptions o;
+  simulation::SimRunOptions o;
   o.carcasses = 1;
-  o.valve_terminal = cli::SimValveTerminal::InProcess;
+  o.valve_terminal = simulation::SimValveTerminal::InProcess;
   o.progress = false;
   o.journal = dir + "/j.journal";
-  o.faults.push_back(cli::SimFault{c.fault, c.phase, 1});
-  cli::SimCell sim(cfg, o);
+  o.faults.push_back(simulation::SimFault{c.fault, c.phase, 1});
+  simulation::SimCell sim(cfg, o);
   const auto r = sim.run();
   EXPECT_EQ(r.interlock_violations, 0u) << (r.violations.empty() ? "" : r.violations[0]);
   ASSERT_EQ(r.carcasses.size(), 1u) << "end state " << r.end_state;
@@ -126,11 +126,11 @@ INSTANTIATE_TEST_SUITE_P(AllFaults, FaultMatrix, ::testing::ValuesIn(cases()), n
 // Production refuses an expired calibration before any motion.
 TEST(FaultMatrixCalibration, ExpiredCalibrationStopsBeforeMotion) {
   const auto cfg = config::load_embedded_sim();
-  cli::SimRunOptions o;
-  o.valve_terminal = cli::SimValveTerminal::InProcess;
+  simulation::SimRunOptions o;
+  o.valve_terminal = simulation::SimValveTerminal::InProcess;
   o.progress = false;
-  o.faults.push_back(cli::SimFault{"calibration_expired", app::Phase::None, 1});
-  cli::SimCell sim(cfg, o);
+  o.faults.push_back(simulation::SimFault{"calibration_expired", app::Phase::None, 1});
+  simulation::SimCell sim(cfg, o);
   const auto r = sim.run();
   EXPECT_TRUE(r.carcasses.empty());
   EXPECT_EQ(r.end_state, "Stopped");

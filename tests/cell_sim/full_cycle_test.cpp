@@ -32,13 +32,13 @@ std::string slurp(const std::string& path) {
 TEST(FullCycle, InProcessThreeCarcassesCompleteWithSevenCutsEach) {
   const auto cfg = config::load_embedded_sim();
   const auto dir = test::scratch_dir("cycle");
-  cli::SimRunOptions o;
+  simulation::SimRunOptions o;
   o.carcasses = 3;
-  o.valve_terminal = cli::SimValveTerminal::InProcess;
+  o.valve_terminal = simulation::SimValveTerminal::InProcess;
   o.progress = false;
   o.out_dir = dir;
   o.journal = dir + "/j.journal";
-  cli::SimCell sim(cfg, o);
+  simulation::SimCell sim(cfg, o);
   const auto r = sim.run();
   EXPECT_EQ(r.interlock_violations, 0u) << (r.violations.empty() ? "" : r.violations[0]);
   ASSERT_EQ(r.carcasses.size(), 3u) << "end state " << r.end_state;
@@ -78,11 +78,11 @@ TEST(FullCycle, InProcessThreeCarcassesCompleteWithSevenCutsEach) {
 
 TEST(FullCycle, OverModbusTcpOneCarcassCompletes) {
   const auto cfg = config::load_embedded_sim();
-  cli::SimRunOptions o;
+  simulation::SimRunOptions o;
   o.carcasses = 1;
-  o.valve_terminal = cli::SimValveTerminal::Tcp;  // a real libmodbus server on 127.0.0.1
+  o.valve_terminal = simulation::SimValveTerminal::Tcp;  // a real libmodbus server on 127.0.0.1
   o.progress = false;
-  cli::SimCell sim(cfg, o);
+  simulation::SimCell sim(cfg, o);
   const auto r = sim.run();
   EXPECT_EQ(r.interlock_violations, 0u) << (r.violations.empty() ? "" : r.violations[0]);
   ASSERT_EQ(r.carcasses.size(), 1u) << r.end_state;
@@ -94,12 +94,12 @@ TEST(FullCycle, OverModbusTcpOneCarcassCompletes) {
 // A refused plan holds the cell with the clamps closed and the cutter off.
 TEST(FullCycle, RefusedPlanHoldsSafely) {
   const auto cfg = config::load_embedded_sim();
-  cli::SimRunOptions o;
+  simulation::SimRunOptions o;
   o.carcasses = 1;
-  o.valve_terminal = cli::SimValveTerminal::InProcess;
+  o.valve_terminal = simulation::SimValveTerminal::InProcess;
   o.progress = false;
-  o.faults.push_back(cli::SimFault{"plan_rejected", app::Phase::Clamp, 1});
-  cli::SimCell sim(cfg, o);
+  o.faults.push_back(simulation::SimFault{"plan_rejected", app::Phase::Clamp, 1});
+  simulation::SimCell sim(cfg, o);
   const auto r = sim.run();
   EXPECT_EQ(r.interlock_violations, 0u);
   ASSERT_EQ(r.carcasses.size(), 1u);

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "app/cli/sim_cell/sim_cell.hpp"
-#include "app/core/journal/journal_reader.hpp"
+#include "app/simulation/sim_cell.hpp"
+#include "app/journal/journal_reader.hpp"
 #include "config/loader.hpp"
 
 namespace ovicut::test {

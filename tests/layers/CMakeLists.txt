@@ -11,3 +11,8 @@ set_tests_properties(layers_check_catches_violation PROPERTIES LABELS "unit" WIL
 add_test(NAME layers_check_catches_run_using_sim
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh ${CMAKE_CURRENT_SOURCE_DIR}/fixture_run_uses_sim)
 set_tests_properties(layers_check_catches_run_using_sim PROPERTIES LABELS "unit" WILL_FAIL TRUE)
+
+# ... and where a feature of the controller (app/cell) includes a simulator header.
+add_test(NAME layers_check_catches_feature_using_sim
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh ${CMAKE_CURRENT_SOURCE_DIR}/fixture_feature_uses_sim)
+set_tests_properties(layers_check_catches_feature_using_sim PROPERTIES LABELS "unit" WILL_FAIL TRUE)

@@ -126,7 +126,7 @@ TEST_P(ClampBankFault, ReachesTheRightFaultWithinTheConfiguredTime) {
   EXPECT_FALSE(r.out.clamp_close[0] || r.out.clamp_open[0]);
   EXPECT_EQ(r.i5_seen, 0);
   EXPECT_EQ(r.model.i5_violations(), 0U);
-  EXPECT_STRNE(drivers::alarm_code(r.bank.fault(0)), "");
+  EXPECT_NE(r.bank.fault(0), ClampFault::None);
 }
 
 const auto ms = [](int v) { return ms_to_ns(v); };
@@ -258,7 +258,6 @@ TEST(ClampBankUnit, SwitchChangingWithNoCommandIsSensorDisagree) {
   b.step(ms_to_ns(4), in, out);
   EXPECT_EQ(b.state(1), ClampState::Fault);
   EXPECT_EQ(b.fault(1), ClampFault::SensorDisagree);
-  EXPECT_STREQ(drivers::alarm_code(b.fault(1)), "CLAMP_SENSOR_DISAGREE");
   EXPECT_EQ(b.state(0), ClampState::Open);
 }
 
@@ -278,7 +277,6 @@ TEST(ClampBankUnit, InvalidInputsAtStartStayUnknownButLoseAMovingClamp) {
   b.step(ms_to_ns(12), none, out);
   EXPECT_EQ(b.fault(0), ClampFault::TerminalLost);
   EXPECT_EQ(b.fault(1), ClampFault::TerminalLost);
-  EXPECT_STREQ(drivers::alarm_code(b.fault(0)), "VALVE_TERMINAL_LOST");
   EXPECT_FALSE(out.clamp_close[0] || out.clamp_close[1]);
 }
 

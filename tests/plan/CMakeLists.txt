@@ -1,5 +1,5 @@
 # The planner: point clouds (algo/cloud), cut planning (algo/plan), the scan
-# and plan files (app/core/scan_files, plan_files).
+# and plan files (app/scanning, app/planning).
 ovicut_test(plan_unit_test
   SOURCES readers_test.cpp cloud_test.cpp
   LINKS ovicut_app

@@ -17,7 +17,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app/core/calib_files/calib_json.hpp"
+#include "app/calibration/calib_json.hpp"
 #include "plan_fixture.hpp"
 #include "sim/scanner/scan_folder_writer.hpp"
 

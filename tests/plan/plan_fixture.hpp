@@ -5,7 +5,7 @@
 #include "algo/cloud/merge.hpp"
 #include "algo/cloud/voxel_grid.hpp"
 #include "algo/plan/planner.hpp"
-#include "app/core/plan_files/plan_params_from_config.hpp"
+#include "app/planning/plan_params_from_config.hpp"
 #include "config/loader.hpp"
 #include "sim/carcass/carcass_model.hpp"
 #include "sim/scanner/scan_set.hpp"

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "algo/kinematics/opw.hpp"
-#include "app/core/plan_files/plan_rapid.hpp"
+#include "app/planning/plan_rapid.hpp"
 #include "plan_fixture.hpp"
 
 namespace ovicut {

@@ -1,5 +1,5 @@
 // Over many random simulated carcasses: landmarks, cut planes, waypoints
-// against the carcass model's truth (spec cutting-scheme.md; issue 5 tests).
+// against the carcass model's truth (spec cutting-scheme.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "app/core/plan_files/calib_xy.hpp"
-#include "app/core/scan_files/scan_file.hpp"
+#include "app/calibration/calib_json.hpp"
+#include "app/scanning/scan_file.hpp"
 
 namespace ovicut::app {
 namespace {
@@ -129,27 +129,25 @@ TEST(ScanReader, RefusesMalformedFiles) {
   EXPECT_EQ(refuse("1 2 3\n4 5 6\n", false, 1), "scan.ply:2: more points than the capacity of 1 per scan");
 }
 
-TEST(CalibXY, ReadsXAndYOnlyAndRefusesBadShapes) {
+// calib.json has one reader (app/calibration/calib_json.hpp) for `plan`,
+// `run`, `sim` and the cell; what `plan` needs of it is X and Y.
+TEST(CalibJsonForPlan, ReadsXAndYAndRefusesBadShapes) {
   const std::string ok =
       "{\"method\": \"robust\",\n \"X\": [[1,0,0,1],[0,1,0,2],[0,0,1,3],[0,0,0,1]],\n"
-      " \"Y\": [[-1,0,0,2700],[0,-1,0,0],[0,0,1,0],[0,0,0,1]],\n \"Z\": \"ignored\"}";
-  auto r = parse_calib_xy(ok, "calib.json");
+      " \"Y\": [[-1,0,0,2700],[0,-1,0,0],[0,0,1,0],[0,0,0,1]]}";
+  auto r = parse_calib_json(ok, "calib.json");
   ASSERT_TRUE(r.has_value()) << r.error().what;
   EXPECT_EQ(r->X.t, Vec3(1, 2, 3));
   EXPECT_NEAR(r->Y.R(0, 0), -1, 1e-12);
-  auto miss = parse_calib_xy("{\"X\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}", "calib.json");
+  auto miss = parse_calib_json("{\"X\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}", "calib.json");
   ASSERT_FALSE(miss.has_value());
   EXPECT_EQ(miss.error().what, "calib.json:1: Y: missing");
-  auto shape = parse_calib_xy("{\n\"X\": [[1,0,0],[0,1,0],[0,0,1]],\n\"Y\": 1}", "calib.json");
+  auto shape = parse_calib_json("{\n\"X\": [[1,0,0],[0,1,0],[0,0,1]],\n\"Y\": 1}", "calib.json");
   ASSERT_FALSE(shape.has_value());
-  EXPECT_EQ(shape.error().what, "calib.json:2: X: expected a 4x4 matrix (4 rows of 4 numbers)");
-  auto rot = parse_calib_xy(
-      "{\"X\": [[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], \"Y\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}", "c.json");
-  ASSERT_FALSE(rot.has_value());
-  EXPECT_NE(rot.error().what.find("X: rotation not orthonormal"), std::string::npos);
-  auto syn = parse_calib_xy("{\n\"X\": [1,\n", "c.json");
+  EXPECT_EQ(shape.error().what, "calib.json:2: X: expected a 4 x 4 array");
+  auto syn = parse_calib_json("{\n\"X\": [1,\n", "c.json");
   ASSERT_FALSE(syn.has_value());
-  EXPECT_NE(syn.error().what.find("c.json:3: JSON syntax error"), std::string::npos) << syn.error().what;
+  EXPECT_EQ(syn.error().what.rfind("c.json:3: not valid JSON (byte ", 0), 0u) << syn.error().what;
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 
 #include <cstring>
 
-#include "app/core/journal/journal_reader.hpp"
+#include "app/journal/journal_reader.hpp"
 #include "run_plant.hpp"
 #include "run_rig.hpp"
 

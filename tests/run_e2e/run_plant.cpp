@@ -70,7 +70,7 @@ void RunPlant::step(hal::Nanos now) {
   cut_robot_->step(now);
   const auto& map = cfg_.valve_terminal.map;
   vt_->with_model([&](sim::ValveTerminalModel& m) {
-    cli::PlantView v;
+    simulation::PlantView v;
     v.vt = &m;
     v.scan = scan_robot_.get();
     v.cut = cut_robot_.get();

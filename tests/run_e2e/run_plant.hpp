@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "app/cli/sim_cell/interlock_monitor.hpp"
+#include "app/simulation/interlock_monitor.hpp"
 #include "config/cell_config.hpp"
 #include "hal/clock.hpp"
 #include "hal/linux/udp_can_bus.hpp"
@@ -71,7 +71,7 @@ class RunPlant {
   sim::ScannerBridgeServer bridge_;
   sim::ScannerModel scanner_;
   sim::CarcassModel carcass_;
-  cli::InterlockMonitor monitor_;
+  simulation::InterlockMonitor monitor_;
 
   std::mutex mu_;  // the robots, the monitor and the counters below
   PlantSnapshot snap_;

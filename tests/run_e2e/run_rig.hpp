@@ -19,8 +19,8 @@
 #include <thread>
 #include <vector>
 
-#include "app/core/calib_files/calib_json.hpp"
-#include "app/core/status/status_file_reader.hpp"
+#include "app/calibration/calib_json.hpp"
+#include "app/status/status_file_reader.hpp"
 #include "config/loader.hpp"
 
 namespace ovicut::test {

@@ -1,4 +1,4 @@
-# Services around the cell (issue 6): journal, status file, control channel,
+# Services around the cell: journal, status file, control channel,
 # sd_notify, and the ctl / status commands.
 ovicut_test(services_journal_test SOURCES journal_test.cpp journal_recovery_test.cpp
   LINKS ovicut_app ovicut_test_support LABELS unit)

@@ -9,8 +9,8 @@
 
 #include "app/cli/commands.hpp"
 #include "app/cli/exit_codes.hpp"
-#include "app/core/control/control_server.hpp"
-#include "app/core/status/status_file_writer.hpp"
+#include "app/control/control_server.hpp"
+#include "app/status/status_file_writer.hpp"
 #include "temp_dir.hpp"
 
 using namespace ovicut;

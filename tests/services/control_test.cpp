@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "app/core/control/control_client.hpp"
-#include "app/core/control/control_server.hpp"
-#include "app/core/status/status_file_reader.hpp"
+#include "app/control/control_client.hpp"
+#include "app/control/control_server.hpp"
+#include "app/status/status_file_reader.hpp"
 #include "temp_dir.hpp"
 
 using namespace ovicut::app;

@@ -11,8 +11,8 @@
 #include <sstream>
 #include <vector>
 
-#include "app/core/journal/journal.hpp"
-#include "app/core/journal/journal_reader.hpp"
+#include "app/journal/journal.hpp"
+#include "app/journal/journal_reader.hpp"
 #include "temp_dir.hpp"
 
 using namespace ovicut::app;

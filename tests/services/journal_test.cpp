@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "app/core/journal/journal.hpp"
-#include "app/core/journal/journal_format.hpp"
-#include "app/core/journal/journal_reader.hpp"
+#include "app/journal/journal.hpp"
+#include "app/journal/journal_format.hpp"
+#include "app/journal/journal_reader.hpp"
 #include "temp_dir.hpp"
 
 using namespace ovicut::app;

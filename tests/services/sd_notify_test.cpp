@@ -10,7 +10,7 @@
 #include <string>
 #include <thread>
 
-#include "app/core/systemd/sd_notify.hpp"
+#include "app/runtime/sd_notify.hpp"
 #include "temp_dir.hpp"
 
 using namespace ovicut::app;

@@ -12,10 +12,10 @@
 #include <thread>
 
 #include "alloc_counter.hpp"
-#include "app/core/status/status_file_reader.hpp"
-#include "app/core/status/status_file_writer.hpp"
-#include "app/core/status/status_json.hpp"
-#include "app/core/status/status_publisher.hpp"
+#include "app/status/status_file_reader.hpp"
+#include "app/status/status_file_writer.hpp"
+#include "app/status/status_json.hpp"
+#include "app/status/status_publisher.hpp"
 #include "temp_dir.hpp"
 
 using namespace ovicut::app;
