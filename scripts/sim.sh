@@ -4,6 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh build
+. scripts/ccache-env.sh
 cmake --preset default >/dev/null
 cmake --build --preset default -j"$(nproc)" --target ovicut
 exec ./build/default/app/ovicut sim "$@"

@@ -108,7 +108,8 @@ class KeyReader {
   std::size_t line_of_key(const std::string& key) const {
     const std::size_t at = text_.find("\"" + key + "\"");
     if (at == std::string::npos) return 1;
-    return 1 + static_cast<std::size_t>(std::count(text_.begin(), text_.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+    return 1 +
+           static_cast<std::size_t>(std::count(text_.begin(), text_.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
   }
 
   const std::string& text_;

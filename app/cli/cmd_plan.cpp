@@ -63,9 +63,11 @@ int run_plan(const config::CellConfig& cfg, const PlanOptions& o) {
   }
   const plan::Plan& p = **result;
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (auto w = app::write_file_atomically(o.out, app::plan_json_text(p, ms)); !w) throw EnvironmentError(w.error().what);
+  if (auto w = app::write_file_atomically(o.out, app::plan_json_text(p, ms)); !w)
+    throw EnvironmentError(w.error().what);
   if (!o.svg.empty()) {
-    if (auto w = app::write_file_atomically(o.svg, app::plan_svg_text(p, planner->filtered(), "ovicut plan: " + o.scans));
+    if (auto w =
+            app::write_file_atomically(o.svg, app::plan_svg_text(p, planner->filtered(), "ovicut plan: " + o.scans));
         !w)
       throw EnvironmentError(w.error().what);
   }

@@ -37,8 +37,8 @@ std::unique_ptr<hal::CanBus> open_link(const config::RobotLinkConfig& l, const h
     o.interface = l.can_interface;
     auto bus = std::make_unique<hal::SocketCanBus>(o, clock);
     if (auto r = bus->open(); !r) {
-      throw StartupError(std::string("ovicut run: ") + which + ": cannot open CAN interface " + l.can_interface +
-                         ": " + r.error().what + ": " + std::strerror(r.error().err));
+      throw StartupError(std::string("ovicut run: ") + which + ": cannot open CAN interface " + l.can_interface + ": " +
+                         r.error().what + ": " + std::strerror(r.error().err));
     }
     return bus;
   }
@@ -61,8 +61,8 @@ bool load_calibration(const config::CellConfig& cfg, Pose& X, Pose& Y) {
   X = c->X;
   Y = c->Y;
   if (auto v = check_validity(*c, cfg.calibration, std::chrono::system_clock::now()); !v) {
-    std::fprintf(stderr, "ovicut run: %s: %s (production refused: CALIBRATION_INVALID)\n",
-                 cfg.calibration.file.c_str(), v.error().c_str());
+    std::fprintf(stderr, "ovicut run: %s: %s (production refused: CALIBRATION_INVALID)\n", cfg.calibration.file.c_str(),
+                 v.error().c_str());
     return false;
   }
   return true;

@@ -3,6 +3,7 @@
 // names the place, "FILE:LINE: what" for text, "FILE: byte N: what" for
 // binary data, "FILE: KEY: what" where a key has no line, "PATH: what (OS
 // reason)" for the file system. Values, never exceptions.
+#include <ostream>
 #include <string>
 
 namespace ovicut::app {
@@ -10,5 +11,8 @@ namespace ovicut::app {
 struct FileError {
   std::string what;
 };
+
+// For messages and test output: the line itself.
+inline std::ostream& operator<<(std::ostream& os, const FileError& e) { return os << e.what; }
 
 }  // namespace ovicut::app

@@ -38,9 +38,8 @@ ValveTerminal::ValveTerminal(hal::ModbusMaster& master, const config::ValveTermi
     throw std::invalid_argument("valve_terminal: poll_period_ms, heartbeat_period_ms and stale_ms must be > 0");
   if (cfg.heartbeat_period_ms >= 1000)
     throw std::invalid_argument("valve_terminal: heartbeat_period_ms must be < 1000 (the terminal's watchdog is 1 s)");
-  const std::array<std::uint16_t, kDiSignals> di{m.clamp1_closed,   m.clamp1_opened, m.clamp2_closed,
-                                                 m.clamp2_opened,   m.carcass_present, m.estop_ok,
-                                                 m.guard_ok,        m.cutter_running};
+  const std::array<std::uint16_t, kDiSignals> di{m.clamp1_closed,   m.clamp1_opened, m.clamp2_closed, m.clamp2_opened,
+                                                 m.carcass_present, m.estop_ok,      m.guard_ok,      m.cutter_running};
   const std::array<std::uint16_t, kIrSignals> ir{m.supply_pressure, m.clamp1_pressure, m.clamp2_pressure};
   const std::array<std::uint16_t, kCoilSignals> coil{m.clamp1_close, m.clamp1_open, m.clamp2_close, m.clamp2_open,
                                                      m.cutter_on};

@@ -210,7 +210,8 @@ TEST(CalibFiles, CalibJsonRefusalsNameLineAndKey) {
   ASSERT_FALSE(e1);
   EXPECT_EQ(e1.error().what, "c.json:1: X: missing");
   auto e2 = parse_calib_json(
-      "{\"X\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],\n\"Y\": [[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}", "c.json");
+      "{\"X\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],\n\"Y\": [[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}",
+      "c.json");
   ASSERT_FALSE(e2);
   EXPECT_EQ(e2.error().what, "c.json:2: Y: rotation is not orthonormal with determinant +1");
   auto e3 = parse_calib_json(

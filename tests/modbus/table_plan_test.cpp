@@ -9,7 +9,7 @@ namespace {
 
 TEST(TablePlan, FormsRunsAndFindsEveryAddedAddress) {
   TablePlan<5> p;
-  for (std::uint16_t a : {12, 10, 11, 20, 21}) ASSERT_TRUE(p.add(a));
+  for (int a : {12, 10, 11, 20, 21}) ASSERT_TRUE(p.add(static_cast<std::uint16_t>(a)));
   ASSERT_TRUE(p.build(true));
   ASSERT_EQ(p.run_count(), 2u);
   EXPECT_EQ(p.run(0).start, 10);

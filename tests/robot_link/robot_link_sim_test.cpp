@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "algo/kinematics/opw.hpp"
+#include "config/capacities.hpp"
 #include "drivers/robot_link/protocol.hpp"
 #include "rig.hpp"
 
@@ -273,7 +274,10 @@ TEST(RobotSimulator, FaultNamesAndCellConfig) {
   EXPECT_EQ(scan.scan_poses.size(), 1u);
   EXPECT_TRUE(cut.scan_poses.empty());
   EXPECT_EQ(cut.link.node_id, 7);
-  EXPECT_EQ(cut.max_waypoints, 400u);
+  // The robot holds what the cell downloads: approach, 400 waypoints, retract
+  // (config/capacities.hpp), the same figure as the cell's link.
+  EXPECT_EQ(cut.max_waypoints, 402u);
+  EXPECT_EQ(cut.max_waypoints, config::robot_path_points(c.capacity));
 }
 
 }  // namespace
