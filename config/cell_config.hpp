@@ -214,6 +214,20 @@ struct PathsConfig {
   std::string output_dir = "ovicut-out";
 };
 
+// ---- operator's web page -------------------------------------------------------------
+// [hmi] (docs/hmi.md): optional; no section, or an empty listen, turns it off.
+
+struct HmiConfig {
+  std::string listen;      // "HOST:PORT" (IPv4 literal, or [::1]); "" : no HMI
+  std::string token_file;  // one line, the bearer token; mode 0600/0400; "" : none (loopback only)
+};
+
+// The listen address is an IPv4 literal (or "[::1]") with a port 1..65535.
+// False with what is wrong in *why.
+bool parse_hmi_listen(const std::string& listen, std::string* host, int* port, std::string* why);
+// 127.0.0.0/8 or [::1].
+bool hmi_listen_is_loopback(const std::string& listen);
+
 // ---- simulator ------------------------------------------------------------------------
 // The true geometry and the models' parameters of `ovicut sim`; a real cell's
 // file keeps the section (the loader wants every key) and it is ignored by `run`.
@@ -254,6 +268,7 @@ struct CellConfig {
   TimingConfig timing;
   SafetyConfig safety;
   PathsConfig paths;
+  HmiConfig hmi;
   SimConfig sim;
 };
 

@@ -28,4 +28,13 @@ std::string_view embedded_sim_toml();
 inline constexpr const char* kEmbeddedSimName = "config/cell.sim.toml (built in)";
 CellConfig load_embedded_sim();
 
+// The HMI's bearer token from [hmi] token_file (start-up only): one line of
+// at least 16 printable characters; a file that group or others may read is
+// refused ("PATH: hmi.token_file: what"). Throws ConfigError.
+std::string read_hmi_token(const std::string& path);
+// A --hmi HOST:PORT given on the command line instead of [hmi] listen: the
+// same rules as the file (a non-loopback address needs token_file). Throws
+// ConfigError naming `what` (e.g. "--hmi").
+void check_hmi_listen(const HmiConfig& h, const std::string& what);
+
 }  // namespace ovicut::config

@@ -119,6 +119,14 @@ std::string Section::string(std::string_view key) {
   return s->get();
 }
 
+std::string Section::optional_string(std::string_view key) {
+  if (!has(key)) return {};
+  const toml::node& n = node(key);
+  const auto* s = n.as_string();
+  if (s == nullptr) fail_at(&n, key, "is " + type_name(n) + " (expected a string)");
+  return s->get();
+}
+
 std::size_t Section::choice(std::string_view key, std::initializer_list<std::string_view> options) {
   std::string list;
   for (auto o : options) list += (list.empty() ? "\"" : ", \"") + std::string(o) + "\"";

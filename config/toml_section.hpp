@@ -28,6 +28,8 @@ class Section {
   double real(std::string_view key, double lo, double hi);
   bool boolean(std::string_view key);
   std::string string(std::string_view key);
+  // An optional string: "" when the key is absent or empty.
+  std::string optional_string(std::string_view key);
   // Index of the value among `options`; refuses anything else, listing them.
   std::size_t choice(std::string_view key, std::initializer_list<std::string_view> options);
   template <std::size_t N>

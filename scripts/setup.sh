@@ -7,11 +7,13 @@ what=${1:-build}
 
 build_pkgs=(build-essential cmake ninja-build pkg-config git
   libeigen3-dev libnanoflann-dev libmodbus-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev)
+  libgtest-dev libgmock-dev libbenchmark-dev libcivetweb-dev)
 # mbpoll: a standard Modbus client against the valve-terminal simulator;
 # qemu/busybox/cpio: the kernel CAN tests in a Debian kernel under qemu;
-# clang-format: the format check (tests/format).
-test_pkgs=(mbpoll qemu-system-x86 busybox-static cpio kmod xz-utils zstd clang-format)
+# clang-format: the format check (tests/format);
+# chromium/chromium-driver/python3-selenium: the HMI's browser test (tests/hmi).
+test_pkgs=(mbpoll qemu-system-x86 busybox-static cpio kmod xz-utils zstd clang-format
+  chromium chromium-driver python3-selenium)
 # The plan benchmark (scripts/bench-plan.sh): PCL side by side, process
 # start with hyperfine, peak RSS with /usr/bin/time. Never needed to build.
 bench_pkgs=(libpcl-dev hyperfine time)

@@ -2,6 +2,10 @@
 // and expects one line `FILE:LINE: KEY: what (expected ...)` naming the line
 // and the key.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
 
 #include <string>
 #include <vector>
@@ -130,3 +134,107 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
 INSTANTIATE_TEST_SUITE_P(Table, ConfigRefusal, ::testing::ValuesIn(kCases), case_name);
 
 }  // namespace
+
+// [hmi] (docs/hmi.md): the listen address, and the rule that a page reachable
+// from the plant network must have a token.
+TEST(HmiConfig, ShippedSimFileListensOnLoopbackWithoutToken) {
+  const auto c = ovicut::config::load_embedded_sim();
+  EXPECT_EQ(c.hmi.listen, "127.0.0.1:8080");
+  EXPECT_TRUE(c.hmi.token_file.empty());
+  EXPECT_TRUE(ovicut::config::hmi_listen_is_loopback(c.hmi.listen));
+}
+
+TEST(HmiConfig, AbsentOrEmptyListenTurnsItOff) {
+  std::string text(ovicut::config::embedded_sim_toml());
+  const auto at = text.find("listen = \"127.0.0.1:8080\"");
+  ASSERT_NE(at, std::string::npos);
+  std::string empty = text;
+  empty.replace(at, 25, "listen = \"\"");
+  EXPECT_TRUE(ovicut::config::load_string(empty, "cell.toml").hmi.listen.empty());
+  std::string none = text;
+  none.replace(none.find("[hmi]"), 5, "");
+  none.replace(none.find("listen = \"127.0.0.1:8080\""), 25, "");
+  EXPECT_TRUE(ovicut::config::load_string(none, "cell.toml").hmi.listen.empty());
+}
+
+std::string hmi_refusal(const std::string& replacement) {
+  std::string text(ovicut::config::embedded_sim_toml());
+  const auto at = text.find("listen = \"127.0.0.1:8080\"");
+  text.replace(at, 25, replacement);
+  try {
+    (void)ovicut::config::load_string(text, "cell.toml");
+  } catch (const ovicut::config::ConfigError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(HmiConfig, NonLoopbackListenWithoutTokenFileIsRefused) {
+  const std::string m = hmi_refusal("listen = \"0.0.0.0:8080\"");
+  EXPECT_NE(m.find("hmi.listen: is not a loopback address and no token_file"), std::string::npos) << m;
+  EXPECT_EQ(m.rfind("cell.toml:", 0), 0u) << m;
+  EXPECT_NE(hmi_refusal("listen = \"10.1.2.3:80\"").find("not a loopback"), std::string::npos);
+  // With a token file it is accepted (the file itself is checked at start-up).
+  EXPECT_EQ(hmi_refusal("listen = \"0.0.0.0:8080\"\ntoken_file = \"/etc/ovicut/hmi.token\""), "accepted");
+  // The command line's --hmi follows the same rule.
+  ovicut::config::HmiConfig h;
+  h.listen = "192.168.0.10:8080";
+  EXPECT_THROW(ovicut::config::check_hmi_listen(h, "--hmi"), ovicut::config::ConfigError);
+  h.listen = "127.0.0.2:8080";
+  EXPECT_NO_THROW(ovicut::config::check_hmi_listen(h, "--hmi"));
+}
+
+TEST(HmiConfig, MalformedListenIsRefused) {
+  EXPECT_NE(hmi_refusal("listen = \"localhost:8080\"").find("hmi.listen: host is not an IPv4"), std::string::npos);
+  EXPECT_NE(hmi_refusal("listen = \"127.0.0.1\"").find("hmi.listen: is not HOST:PORT"), std::string::npos);
+  EXPECT_NE(hmi_refusal("listen = \"127.0.0.1:0\"").find("port is not a number"), std::string::npos);
+  EXPECT_NE(hmi_refusal("listen = \"127.0.0.256:80\"").find("host is not"), std::string::npos);
+  EXPECT_NE(hmi_refusal("listen = 8080").find("hmi.listen: is an integer"), std::string::npos);
+  EXPECT_NE(hmi_refusal("listen = \"127.0.0.1:8080\"\nport = 1").find("hmi.port: unknown key"), std::string::npos);
+}
+
+class HmiToken : public ::testing::Test {
+ protected:
+  std::string path = ::testing::TempDir() + "hmi_token_test.token";
+  void write(const char* text, mode_t mode) {
+    ::unlink(path.c_str());
+    FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(text, f);
+    std::fclose(f);
+    ASSERT_EQ(::chmod(path.c_str(), mode), 0);
+  }
+  std::string refusal() {
+    try {
+      (void)ovicut::config::read_hmi_token(path);
+    } catch (const ovicut::config::ConfigError& e) {
+      return e.what();
+    }
+    return "accepted";
+  }
+  void TearDown() override { ::unlink(path.c_str()); }
+};
+
+TEST_F(HmiToken, PrivateFileIsRead) {
+  write("0123456789abcdef-token\n", 0600);
+  EXPECT_EQ(ovicut::config::read_hmi_token(path), "0123456789abcdef-token");
+  write("0123456789abcdef-token", 0400);
+  EXPECT_EQ(ovicut::config::read_hmi_token(path), "0123456789abcdef-token");
+}
+
+TEST_F(HmiToken, ReadableByGroupOrOthersIsRefused) {
+  write("0123456789abcdef-token\n", 0640);
+  EXPECT_NE(refusal().find("hmi.token_file: mode 0640 lets group or others read it"), std::string::npos) << refusal();
+  write("0123456789abcdef-token\n", 0604);
+  EXPECT_NE(refusal().find("mode 0604"), std::string::npos) << refusal();
+  EXPECT_EQ(refusal().rfind(path + ": ", 0), 0u);
+}
+
+TEST_F(HmiToken, MissingShortOrBlankTokenIsRefused) {
+  ::unlink(path.c_str());
+  EXPECT_NE(refusal().find("cannot be read"), std::string::npos);
+  write("short\n", 0600);
+  EXPECT_NE(refusal().find("shorter than 16"), std::string::npos);
+  write("0123456789 abcdef-token\n", 0600);
+  EXPECT_NE(refusal().find("blank or non-printable"), std::string::npos);
+}
