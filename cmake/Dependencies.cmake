@@ -8,6 +8,13 @@ pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)   # ships only a .p
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
+# civetweb: the HMI's HTTP server (docs/decisions.md). Found by hand: Debian
+# 12's civetweb-config.cmake also wants /usr/bin/civetweb (another package).
+find_path(CIVETWEB_INCLUDE_DIR civetweb.h REQUIRED)
+find_library(CIVETWEB_LIBRARY civetweb REQUIRED)
+add_library(civetweb::civetweb UNKNOWN IMPORTED)
+set_target_properties(civetweb::civetweb PROPERTIES IMPORTED_LOCATION ${CIVETWEB_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${CIVETWEB_INCLUDE_DIR})
 if(OVICUT_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -13,7 +13,8 @@ declare -A allowed=(
   [drivers]="drivers hal algo config"
   [sim]="sim drivers hal algo config"
   [app/core]="app/core drivers hal algo config"
-  [app/cli]="app/cli app/core sim drivers hal algo config"
+  [app/hmi]="app/hmi app/core drivers hal algo config"
+  [app/cli]="app/cli app/hmi app/core sim drivers hal algo config"
   [app/main]="app/cli"
 )
 

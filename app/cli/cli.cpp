@@ -79,6 +79,8 @@ int run(int argc, char** argv) {
       ->type_name("HOST:PORT");
   c_sim->add_flag("--realtime", sim.realtime, "run simulated time at wall-clock speed");
   c_sim->add_flag("--calibrate", sim.calibrate, "run the calibration mode before production");
+  c_sim->add_option("--hmi", sim.hmi, "serve the operator's web page (implies --realtime; the HMI is the operator)")
+      ->type_name("HOST:PORT");
   c_sim->add_option("--out", sim.out_dir, "folder for each carcass's plan (JSON, SVG, RAPID)")
       ->type_name("DIR")
       ->capture_default_str();
@@ -88,6 +90,8 @@ int run(int argc, char** argv) {
   c_run->add_flag("--calibrate", run_opts.calibrate,
                   "the first Start runs the calibration mode (no carcass on the hook, cutter off), saves "
                   "[calibration] file, then the cell cuts with it");
+  c_run->add_option("--hmi", run_opts.hmi, "serve the operator's web page here instead of [hmi] listen")
+      ->type_name("HOST:PORT");
 
   SimValveTerminalOptions vt;
   CLI::App* c_vt = add_command(app, "sim-valve-terminal",

@@ -20,12 +20,14 @@
 #include "app/core/calib_files/calib_json.hpp"
 #include "app/core/cell/cell_journal.hpp"
 #include "app/core/cell/cell_status.hpp"
+#include "app/core/control/control_dispatch.hpp"
 #include "app/core/control/control_server.hpp"
 #include "app/core/journal/journal_reader.hpp"
 #include "app/core/planning/plan_worker.hpp"
 #include "app/core/status/status_file_writer.hpp"
 #include "app/core/status/status_publisher.hpp"
 #include "app/core/systemd/sd_notify.hpp"
+#include "app/hmi/hmi_session.hpp"
 #include "drivers/scanner_link/scanner_link_options.hpp"
 #include "hal/linux/libmodbus_master.hpp"
 #include "hal/linux/socketcan_bus.hpp"
@@ -147,6 +149,8 @@ int run_run(const config::CellConfig& cfg, const RunOptions& o) {
   app::ControlServer control(cfg.paths.control_socket, &status);
   if (!status_writer.start(&err)) throw EnvironmentError("ovicut run: status file: " + err);
   if (!control.start(&err)) throw EnvironmentError("ovicut run: control socket: " + err);
+  auto hmi = hmi::HmiSession::start_for_run(cfg, o.hmi, status, &err);  // the web page (docs/hmi.md), or none
+  if (!hmi && !err.empty()) throw EnvironmentError("ovicut run: hmi: " + err);
   if (!vt.start_thread()) throw EnvironmentError("ovicut run: cannot start the valve terminal's I/O thread");
   app::WatchdogFeeder watchdog(app::watchdog_period() / 2);
   if (app::watchdog_period().count() > 0) watchdog.start();
@@ -167,7 +171,7 @@ int run_run(const config::CellConfig& cfg, const RunOptions& o) {
     app::ControlRequest req;
     while (control.poll(req)) {
       const char* why = "";
-      const bool ok = cell.command(app::to_cell_command(static_cast<int>(req.command)), &why);
+      const bool ok = app::apply_control_request(cell, &journal, req, now, &why);  // journaled with its source
       control.reply(req.id, ok, why);
     }
     cell.step(now);
@@ -195,6 +199,7 @@ int run_run(const config::CellConfig& cfg, const RunOptions& o) {
     timespec ts{0, 4'000'000};
     nanosleep(&ts, nullptr);
   }
+  if (hmi) hmi->stop();
   control.stop();
   status_writer.stop();
   watchdog.stop();

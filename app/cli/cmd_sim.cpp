@@ -1,5 +1,9 @@
 // ovicut sim (spec interfaces.md): the whole cell on simulated hardware.
+#include <signal.h>
 #include <unistd.h>
+
+#include <atomic>
+#include <memory>
 
 #include <algorithm>
 #include <chrono>
@@ -18,6 +22,7 @@
 #include "algo/calib/so3.hpp"
 #include "app/core/calib_files/atomic_file.hpp"
 #include "app/core/calib_files/calib_json.hpp"
+#include "app/hmi/hmi_session.hpp"
 
 namespace ovicut::cli {
 namespace {
@@ -71,8 +76,11 @@ CalibSummary run_calibration_mode(const config::CellConfig& cfg, const SimRunOpt
   ro.recover_from_journal = false;
   c.file = (base.out_dir.empty() ? std::string(".") : base.out_dir) + "/calib.json";
   ro.calibration_file = c.file;
+  // --hmi: the web page is the operator; the run lasts until SIGINT/SIGTERM.
+  auto hmi = start_sim_hmi(cfg, o, ro);
   SimCell sim(cfg, ro);
   const SimRunResult r = sim.run();
+  if (hmi) hmi->stop();
   c.interlock_violations = r.interlock_violations;
   const app::Cell& cell = sim.cell();
   if (cell.calibrations_done() == 0) {
@@ -148,6 +156,26 @@ std::string report_json(const SimRunResult& r, const CalibSummary& cal) {
   j["sim_time_s"] = r.sim_seconds;
   j["wall_time_s"] = r.wall_seconds;
   return j.dump(2) + "\n";
+}
+
+std::atomic<bool> g_sim_stop{false};
+void on_sim_signal(int) { g_sim_stop.store(true); }
+
+std::unique_ptr<hmi::HmiSession> start_sim_hmi(const config::CellConfig& cfg, const SimOptions& o, SimRunOptions& ro) {
+  if (o.hmi.empty()) return nullptr;
+  std::string err;
+  auto s = hmi::HmiSession::start_for_sim(cfg, o.hmi, o.out_dir, &err);
+  if (!s) throw EnvironmentError("ovicut sim: hmi: " + err);
+  std::fprintf(stderr, "ovicut sim: %s\n", s->banner().c_str());
+  ro.realtime = true;
+  ro.external_operator = true;
+  ro.stop = &g_sim_stop;
+  ro.on_step = [h = s.get()](SimCell& sc) { h->on_cycle(sc.cell(), sc.journal(), sc.now()); };
+  struct sigaction sa {};
+  sa.sa_handler = on_sim_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  return s;
 }
 
 }  // namespace

@@ -38,11 +38,13 @@ struct SimOptions {
   bool realtime = false;
   bool calibrate = false;  // run the calibration mode first
   std::string out_dir = "ovicut-out";
+  std::string hmi;  // HOST:PORT: the operator's web page (docs/hmi.md); implies realtime
 };
 int run_sim(const config::CellConfig& cfg, const SimOptions& o);
 
 struct RunOptions {
   bool calibrate = false;  // the first Start runs the calibration mode (C1), then production
+  std::string hmi;         // HOST:PORT instead of [hmi] listen
 };
 int run_run(const config::CellConfig& cfg, const RunOptions& o);
 

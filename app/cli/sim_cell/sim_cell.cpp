@@ -281,6 +281,7 @@ SimCell::~SimCell() {
 }
 
 app::Cell& SimCell::cell() { return *p_->cell; }
+app::Journal* SimCell::journal() { return p_->journal.get(); }
 hal::Nanos SimCell::now() const { return p_->clock.now(); }
 app::Phase SimCell::phase() const { return p_->cell->phase(); }
 void SimCell::inject(const std::string& fault) { p_->apply_fault(fault); }
@@ -336,7 +337,9 @@ SimRunResult SimCell::run() {
     s.present_carcasses(now);
     // The operator: reset and start once; nobody answers a Hold.
     const app::State st = s.cell->state();
-    if (!started) {
+    if (s.opt.external_operator) {
+      if (s.opt.stop != nullptr && s.opt.stop->load()) break;
+    } else if (!started) {
       if (st == app::State::Aborted) (void)s.cell->command(app::Command::Clear);  // the operator clears (I8)
       if (st == app::State::Stopped) (void)s.cell->command(app::Command::Reset);
       if (st == app::State::Idle) {
@@ -363,7 +366,7 @@ SimRunResult SimCell::run() {
     } else {
       rest_since = -1;
     }
-    if (now - s.t0 > limit) {
+    if (now - s.t0 > limit && !s.opt.external_operator) {
       s.cell->abandon_carcass(now);
       break;
     }

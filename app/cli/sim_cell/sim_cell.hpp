@@ -9,6 +9,7 @@
 // first, then one Modbus exchange in lockstep, then the Cell's cycle. The
 // "operator" resets and starts the cell; nobody answers a Hold, so a carcass
 // that ends Held is reported aborted and the run ends.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -18,6 +19,7 @@
 
 #include "app/cli/sim_cell/interlock_monitor.hpp"
 #include "app/core/cell/cell.hpp"
+#include "app/core/journal/journal.hpp"
 #include "config/cell_config.hpp"
 
 namespace ovicut::cli {
@@ -62,6 +64,11 @@ struct SimRunOptions {
     Pose X, Y;
   };
   std::optional<Calibration> calibration;
+  // Somebody else is the operator (the HMI through on_step): no automatic
+  // Reset/Start/Stop, no end on a resting state or a time limit; the run ends
+  // when *stop becomes true.
+  bool external_operator = false;
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct SimRunResult {
@@ -88,6 +95,7 @@ class SimCell {
 
   // For tests and hooks.
   app::Cell& cell();
+  app::Journal* journal();  // null without one
   [[nodiscard]] hal::Nanos now() const;
   [[nodiscard]] app::Phase phase() const;
   void inject(const std::string& fault);

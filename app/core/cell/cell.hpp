@@ -108,6 +108,8 @@ class Cell final : public drivers::CommandGate {
   [[nodiscard]] std::uint32_t carcasses_aborted() const { return aborted_; }
   [[nodiscard]] std::uint64_t refused_outputs() const { return refused_; }
   [[nodiscard]] int cuts_done() const { return cuts_done_; }
+  // The last completed carcass's cycle time (0 before the first).
+  [[nodiscard]] double last_cycle_time_s() const { return last_cycle_s_; }
   [[nodiscard]] bool cutter_commanded() const { return cutter_cmd_; }
   [[nodiscard]] const drivers::RobotLink& scan_link() const { return scan_link_; }
   [[nodiscard]] const drivers::RobotLink& cut_link() const { return cut_link_; }
@@ -178,6 +180,7 @@ class Cell final : public drivers::CommandGate {
   int scan_k_ = 0;
   int cut_i_ = 0;
   int cuts_done_ = 0;
+  double last_cycle_s_ = 0;
   int cut_run_order_ = 0;  // index into the plan's cuts
   bool plan_submitted_ = false;
   bool resume_scan_ = false;  // after Unhold: scan again

@@ -57,6 +57,7 @@ void Cell::end_carcass(bool completed, hal::Nanos now) {
   result_.cuts_done = cuts_done_;
   result_.cycle_time_s = hal::ns_to_s(now - carcass_start_);
   if (completed) {
+    last_cycle_s_ = result_.cycle_time_s;
     ++completed_;
   } else {
     ++aborted_;

@@ -14,6 +14,11 @@ void fill_status(const Cell& cell, const char* mode, double uptime_s, StatusSnap
   out.cuts_done = static_cast<std::uint64_t>(cell.cuts_done());
   out.alarms_raised = cell.alarms().raised_total();
   out.uptime_s = uptime_s;
+  out.last_cycle_time_s = cell.last_cycle_time_s();
+  out.valve_terminal_ok = cell.interlock_inputs().terminal_ok ? 1 : 0;
+  out.scan_link_ok = cell.interlock_inputs().scan_link_ok ? 1 : 0;
+  out.cut_link_ok = cell.interlock_inputs().cut_link_ok ? 1 : 0;
+  out.scanner_ok = cell.alarms().active(AlarmCode::ScanFailed) ? 0 : 1;
 }
 
 // ControlCommand and Command list the same nine commands in the same order.

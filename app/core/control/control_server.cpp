@@ -156,15 +156,16 @@ void ControlServer::handle_line(Client& c, std::int64_t now_ms) {
     drop(c);
     return;
   }
-  if (!parse_control_command(s, cmd)) {
+  ControlRequest r;
+  if (!parse_control_line(s, r)) {
     answer(c, "error",
-           "unknown command (expected Reset, Start, Stop, Hold, Unhold, Suspend, Unsuspend, Abort, Clear or status)");
+           "unknown command (expected Reset, Start, Stop, Hold, Unhold, Suspend, Unsuspend, Abort, Clear, "
+           "Acknowledge CODE or status, then optionally from SOURCE)");
     return;
   }
-  ControlRequest r;
+  cmd = r.command;
   r.id = next_id_++;
   if (next_id_ == 0) next_id_ = 1;
-  r.command = cmd;
   if (!requests_q_.push(r)) {
     answer(c, "busy", "the controller's command queue is full; try again");
     return;

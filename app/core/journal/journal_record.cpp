@@ -7,8 +7,8 @@
 namespace ovicut::app {
 namespace {
 constexpr std::array<const char*, kRecordTypeCount> kNames = {
-    "startup",  "mode",  "state",         "carcass_start", "phase",      "plan",
-    "cut_done", "alarm", "alarm_cleared", "carcass_end",   "calibration"};
+    "startup",  "mode",  "state",         "carcass_start", "phase",       "plan",
+    "cut_done", "alarm", "alarm_cleared", "carcass_end",   "calibration", "command"};
 }  // namespace
 
 void JournalRecord::set_text(std::string_view s) {

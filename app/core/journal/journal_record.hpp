@@ -31,8 +31,9 @@ enum class RecordType : std::uint8_t {
   AlarmCleared,
   CarcassEnd,
   Calibration,
+  Command,  // an operator command, its source and the verdict (control_dispatch.hpp)
 };
-inline constexpr std::size_t kRecordTypeCount = 11;
+inline constexpr std::size_t kRecordTypeCount = 12;
 
 inline constexpr std::size_t kJournalTextSize = 96;
 
@@ -55,7 +56,7 @@ static_assert(std::is_trivially_copyable_v<JournalRecord>);
 static_assert(sizeof(JournalRecord) == 136);
 
 // Lower-case names used on disk: startup, mode, state, carcass_start, phase,
-// plan, cut_done, alarm, alarm_cleared, carcass_end, calibration.
+// plan, cut_done, alarm, alarm_cleared, carcass_end, calibration, command.
 const char* record_type_name(RecordType t);
 // Inverse of record_type_name; false if the name is unknown.
 bool parse_record_type(std::string_view name, RecordType& out);

@@ -31,6 +31,12 @@ struct StatusSnapshot {
   double compute_max_us = 0;
   std::uint64_t sequence = 0;  // set by StatusPublisher::publish (count of publishes)
 
+  // Device health for the HMI's page (not in the status file): 1 healthy.
+  std::uint8_t valve_terminal_ok = 0;
+  std::uint8_t scan_link_ok = 0;
+  std::uint8_t cut_link_ok = 0;
+  std::uint8_t scanner_ok = 0;  // no SCAN_FAILED active
+
   // Bounded, NUL-terminated copies; no allocation.
   void set_state(std::string_view s);
   void set_mode(std::string_view s);
