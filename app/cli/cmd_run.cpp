@@ -26,6 +26,7 @@ int run_run(const config::CellConfig& cfg, const RunOptions& o) {
   sigaction(SIGTERM, &sa, nullptr);
   app::ControllerOptions co;
   co.calibrate = o.calibrate;
+  co.hmi_listen = o.hmi;
   app::ControllerSummary sum;
   try {
     sum = app::run_realtime_controller(cfg, co, g_stop);

@@ -14,7 +14,9 @@
 #include "app/cell/cell_journal.hpp"
 #include "app/cell/cell_status.hpp"
 #include "app/cell/null_observer.hpp"
+#include "app/control/control_dispatch.hpp"
 #include "app/control/control_server.hpp"
+#include "app/hmi/hmi_session.hpp"
 #include "app/journal/journal_reader.hpp"
 #include "app/planning/plan_worker.hpp"
 #include "app/runtime/memory_lock.hpp"
@@ -118,6 +120,10 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
   ControlServer control(cfg.paths.control_socket, &status);
   if (!status_writer.start(&err)) throw StartupError("ovicut run: status file: " + err);
   if (!control.start(&err)) throw StartupError("ovicut run: control socket: " + err);
+  // The operator's web page (docs/hmi.md), or none; a refused address or
+  // token file throws config::ConfigError (exit 2).
+  auto hmi = hmi::HmiSession::start_for_run(cfg, o.hmi_listen, status, &err);
+  if (!hmi && !err.empty()) throw StartupError("ovicut run: hmi: " + err);
   if (!vt.start_thread()) throw StartupError("ovicut run: cannot start the valve terminal's I/O thread");
   WatchdogFeeder watchdog(watchdog_period() / 2);
   if (watchdog_period().count() > 0) watchdog.start();
@@ -133,7 +139,7 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
     ControlRequest req;
     while (control.poll(req)) {
       const char* why = "";
-      const bool ok = cell.command(to_cell_command(static_cast<int>(req.command)), &why);
+      const bool ok = apply_control_request(cell, &journal, req, now, &why);  // journaled with its source
       control.reply(req.id, ok, why);
     }
     cell.step(now);
@@ -159,6 +165,7 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
     cell.step(clock.now());
     sleep_until(clock.now() + 4'000'000);
   }
+  if (hmi) hmi->stop();
   control.stop();
   status_writer.stop();
   watchdog.stop();

@@ -6,6 +6,7 @@
 // is this plus signal handling.
 #include <atomic>
 #include <cstdint>
+#include <string>
 
 #include "config/cell_config.hpp"
 
@@ -13,6 +14,7 @@ namespace ovicut::app {
 
 struct ControllerOptions {
   bool calibrate = false;  // the first Start runs the calibration mode (C1), then production
+  std::string hmi_listen;  // HOST:PORT of the web HMI instead of [hmi] listen (docs/hmi.md)
 };
 
 struct ControllerSummary {
