@@ -352,7 +352,7 @@ int HmiServer::serve_calibration(mg_connection* c) {
   auto f = app::read_calib_json(o_.calibration_file);
   if (!f) {
     j["valid"] = false;
-    j["error"] = f.error();
+    j["error"] = f.error().what;
     return send_json(c, 200, j);
   }
   const auto now = std::chrono::system_clock::now();

@@ -7,6 +7,6 @@ ovicut_test(services_status_test SOURCES status_test.cpp
 ovicut_test(services_control_test SOURCES control_test.cpp
   LINKS ovicut_app ovicut_test_support LABELS unit)
 ovicut_test(services_sd_notify_test SOURCES sd_notify_test.cpp
-  LINKS ovicut_app LABELS unit)
+  LINKS ovicut_runtime LABELS unit)
 ovicut_test(services_cli_test SOURCES cli_test.cpp
   LINKS ovicut_cli ovicut_app LABELS unit)
