@@ -144,6 +144,14 @@ std::string report_json(const SimRunResult& r, const CalibSummary& cal) {
                               {"cycle_time_s", c.cycle_time_s}});
   }
   j["interlock_violations"] = r.interlock_violations;
+  // What the plant monitor judged (spec cell.md's rules), and what it could not see.
+  nlohmann::json by_rule = nlohmann::json::object();
+  for (std::size_t i = 0; i < sim::kPlantRuleCount; ++i) by_rule[sim::kPlantRuleNames[i]] = r.violations_by_rule[i];
+  j["interlock_monitoring"] = {{"complete", r.coverage.complete()},
+                               {"violations_by_rule", by_rule},
+                               {"not_monitored", r.coverage.list(sim::Watched::Not)},
+                               {"partly_monitored", r.coverage.list(sim::Watched::Partly)},
+                               {"why", r.coverage.why}};
   j["end_state"] = r.end_state;
   j["sim_time_s"] = r.sim_seconds;
   j["wall_time_s"] = r.wall_seconds;
@@ -210,11 +218,18 @@ int run_sim(const config::CellConfig& cfg, const SimOptions& o) {
       ++done;
     }
   }
+  // A rule the plant monitor could not see is said so, never counted as 0.
+  const std::string violations =
+      r.coverage.complete()
+          ? "interlock violations " + std::to_string(r.interlock_violations)
+          : "interlock violations " + std::to_string(r.interlock_violations) + " in the rules monitored; NOT monitored: " +
+                r.coverage.list(sim::Watched::Not) + ", in part only: " + r.coverage.list(sim::Watched::Partly) +
+                " (" + r.coverage.why + ")";
   std::printf(
       "ovicut sim: %zu carcass(es), %d completed, %zu aborted; cycle time mean %.1f s, max %.1f s; "
-      "%.1f s simulated in %.1f s; interlock violations %llu; end state %s\n",
+      "%.1f s simulated in %.1f s; %s; end state %s\n",
       r.carcasses.size(), done, r.carcasses.size() - static_cast<std::size_t>(done), done ? sum / done : 0.0, mx,
-      r.sim_seconds, r.wall_seconds, static_cast<unsigned long long>(r.interlock_violations), r.end_state.c_str());
+      r.sim_seconds, r.wall_seconds, violations.c_str(), r.end_state.c_str());
   for (const auto& [code, n] : alarm_counts) std::printf("  alarm %s x%d\n", code.c_str(), n);
   for (const auto& v : r.violations) std::printf("  violation %s\n", v.c_str());
   std::printf("  plans, calib.json and the journal are in %s/\n", o.out_dir.c_str());

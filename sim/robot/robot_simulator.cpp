@@ -200,6 +200,10 @@ void RobotSimulator::on_command(const CommandFrame& m) {
     ++executed_;
     last_cmd_ = m.cmd;
     last_arg_ = m.arg;
+    if (m.cmd != RobotCommand::Stop && m.cmd != RobotCommand::ResetFault && m.cmd != RobotCommand::RequestPose) {
+      ++motion_commands_;
+      last_motion_cmd_ = m.cmd;
+    }
   }
   last_ack_ = AckFrame{m.seq, m.cmd, r, m.session};
   send(encode(ids_, last_ack_));

@@ -84,6 +84,13 @@ class RobotSimulator {
   [[nodiscard]] link::RobotCommand last_command() const { return last_cmd_; }
   [[nodiscard]] std::int32_t last_arg() const { return last_arg_; }
   [[nodiscard]] hal::Nanos dwell_ns() const { return dwell_total_; }
+  // What the plant monitor (sim/plant_monitor) sees of the robot itself.
+  [[nodiscard]] bool silent() const { return fault_heartbeat_stops_; }  // heartbeat_stops injected
+  [[nodiscard]] bool joint_moving() const { return phase_ == Phase::JointMove; }
+  [[nodiscard]] bool on_path() const { return phase_ == Phase::PathApproach || phase_ == Phase::PathRun; }
+  // Accepted commands that move the robot (not Stop, ResetFault, RequestPose).
+  [[nodiscard]] std::uint64_t motion_commands() const { return motion_commands_; }
+  [[nodiscard]] link::RobotCommand last_motion_command() const { return last_motion_cmd_; }
 
  private:
   enum class Phase { Idle, JointMove, PathApproach, PathRun, Dwell };
@@ -117,6 +124,8 @@ class RobotSimulator {
   link::RobotCommand last_cmd_ = link::RobotCommand::None;
   std::int32_t last_arg_ = 0;
   std::uint64_t executed_ = 0, rejected_ = 0, duplicates_ = 0;
+  std::uint64_t motion_commands_ = 0;
+  link::RobotCommand last_motion_cmd_ = link::RobotCommand::None;
 
   // Motion.
   Phase phase_ = Phase::Idle;

@@ -10,10 +10,24 @@ sim::RobotSimConfig scaled(sim::RobotSimConfig c, double speed_scale) {
   c.speed_scale = speed_scale;
   return c;
 }
+// Real time over loopback sockets: the link's latency is the controller's
+// scheduling and the Modbus poll, not one simulated period.
+sim::PlantMonitorOptions monitor_options(const config::CellConfig& cfg) {
+  sim::PlantMonitorOptions o;
+  o.min_clamp_kpa = cfg.valve_terminal.min_clamp_pressure_kpa;
+  o.min_supply_kpa = cfg.valve_terminal.min_supply_pressure_kpa;
+  o.scans_per_carcass = static_cast<int>(cfg.scan.poses.size());
+  o.bounds = sim::ReactionBounds::from_config(cfg);
+  o.bounds.link_latency = hal::ms_to_ns(50);
+  return o;
+}
 }  // namespace
 
 RunPlant::RunPlant(const config::CellConfig& cfg, double speed_scale, std::uint64_t carcass_seed)
-    : cfg_(cfg), scanner_(cfg.scanner, cfg.sim), carcass_(sim::CarcassModel::random(carcass_seed)) {
+    : cfg_(cfg),
+      scanner_(cfg.scanner, cfg.sim),
+      carcass_(sim::CarcassModel::random(carcass_seed)),
+      monitor_(monitor_options(cfg)) {
   vt_ = std::make_unique<sim::ValveTerminalServer>(cfg.valve_terminal.map);  // real time
   scan_robot_ =
       std::make_unique<sim::RobotSimulator>(scaled(sim::RobotSimConfig::scanning(cfg), speed_scale), scan_bus_);
@@ -70,13 +84,7 @@ void RunPlant::step(hal::Nanos now) {
   cut_robot_->step(now);
   const auto& map = cfg_.valve_terminal.map;
   vt_->with_model([&](sim::ValveTerminalModel& m) {
-    cli::PlantView v;
-    v.vt = &m;
-    v.scan = scan_robot_.get();
-    v.cut = cut_robot_.get();
-    v.min_clamp_kpa = cfg_.valve_terminal.min_clamp_pressure_kpa;
-    v.min_supply_kpa = cfg_.valve_terminal.min_supply_pressure_kpa;
-    monitor_.step(now, v);
+    monitor_.step(now, sim::PlantView{&m, scan_robot_.get(), cut_robot_.get(), nullptr});
     const bool cutter = m.coil(map.cutter_on);
     if (cutter && !snap_.cutter_on) ++snap_.cutter_starts;
     snap_.cutter_on = cutter;

@@ -7,7 +7,8 @@
 // docs/scanner-link.md) that renders the carcass model from where the
 // scanning robot really is. A plant thread steps the robots every
 // millisecond, releases the carcass once its clamps open after a cycle, and
-// runs the interlock monitor of the HIL tests over the plant itself.
+// runs the plant monitor of the HIL tests (sim/plant_monitor) over the plant
+// itself.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -16,11 +17,11 @@
 #include <thread>
 #include <vector>
 
-#include "app/cli/sim_cell/interlock_monitor.hpp"
 #include "config/cell_config.hpp"
 #include "hal/clock.hpp"
 #include "hal/linux/udp_can_bus.hpp"
 #include "sim/carcass/carcass_model.hpp"
+#include "sim/plant_monitor/plant_monitor.hpp"
 #include "sim/robot/robot_simulator.hpp"
 #include "sim/scanner/scanner_model.hpp"
 #include "sim/scanner_bridge/scanner_bridge_server.hpp"
@@ -71,7 +72,7 @@ class RunPlant {
   sim::ScannerBridgeServer bridge_;
   sim::ScannerModel scanner_;
   sim::CarcassModel carcass_;
-  cli::InterlockMonitor monitor_;
+  sim::PlantMonitor monitor_;
 
   std::mutex mu_;  // the robots, the monitor and the counters below
   PlantSnapshot snap_;

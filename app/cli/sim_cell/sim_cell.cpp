@@ -43,7 +43,7 @@ struct SimCell::Impl {
   ReportObserver report;
   std::unique_ptr<app::JournalObserver> jobs;
   std::unique_ptr<app::Cell> cell;
-  InterlockMonitor monitor;
+  std::unique_ptr<sim::PlantMonitor> monitor;
   std::optional<sim::CarcassModel> carcass;
   std::uint32_t presented = 0;
   hal::Nanos absent_since = -1;
@@ -160,6 +160,7 @@ struct SimCell::Impl {
     co.carcass_limit = opt.carcasses;
     co.ignore_carcass_release = opt.valve_terminal == SimValveTerminal::External;
     co.calibrate = opt.calibrate;  // calibration mode (issue 6)
+    co.mutation = opt.mutation;
     co.calibration_file = !opt.calibration_file.empty() ? opt.calibration_file
                           : opt.out_dir.empty()         ? std::string()
                                                         : opt.out_dir + "/calib.json";
@@ -179,6 +180,13 @@ struct SimCell::Impl {
       recover_next_id = recovered->last_carcass_id + 1;
       cell->set_next_carcass_id(recover_next_id);
     }
+    sim::PlantMonitorOptions mo;
+    mo.calibration = opt.calibrate;  // the simulator's own mode: C1 instead of I2/I3
+    mo.min_clamp_kpa = cfg.valve_terminal.min_clamp_pressure_kpa;
+    mo.min_supply_kpa = cfg.valve_terminal.min_supply_pressure_kpa;
+    mo.scans_per_carcass = static_cast<int>(cfg.scan.poses.size());
+    mo.bounds = sim::ReactionBounds::from_config(cfg);
+    monitor = std::make_unique<sim::PlantMonitor>(mo);
     injected.assign(opt.faults.size(), false);
     if (opt.calibrate && opt.carcasses == 0 && (local_model || server)) {
       with_model([&](sim::ValveTerminalModel& m) {  // calibration mode: an empty hook (issue 6)
@@ -320,18 +328,19 @@ SimRunResult SimCell::run() {
       res.step_compute_us.push_back(
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_step).count());
     }
-    PlantView v;
-    if (s.server || s.local_model)
+    // The plant monitor sees only the plant (the mode from the options, not the cell).
+    if (s.server || s.local_model) {
       s.with_model([&](sim::ValveTerminalModel& m) {
-        v.vt = &m;
-        v.scan = s.scan_robot.get();
-        v.cut = s.cut_robot.get();
-        v.min_clamp_kpa = s.cfg.valve_terminal.min_clamp_pressure_kpa;
-        v.min_supply_kpa = s.cfg.valve_terminal.min_supply_pressure_kpa;
-        v.calibration = s.cell->calibrating();  // C1 instead of I2/I3 (issue 6)
-        s.monitor.step(now, v);
+        s.monitor->step(now, sim::PlantView{&m, s.scan_robot.get(), s.cut_robot.get(), s.scanner.get()});
         return 0;
       });
+    } else {
+      s.monitor->step(now, sim::PlantView{nullptr, s.scan_robot.get(), s.cut_robot.get(), s.scanner.get()});
+    }
+    if (s.opt.stop_on_violation && s.monitor->violations() > 0) {
+      s.cell->abandon_carcass(now);
+      break;
+    }
     if (s.opt.on_step) s.opt.on_step(*this);
     s.present_carcasses(now);
     // The operator: reset and start once; nobody answers a Hold.
@@ -375,8 +384,12 @@ SimRunResult SimCell::run() {
   }
   (void)fault_carcass_seen;
   res.carcasses = s.report.results;
-  res.interlock_violations = s.monitor.violations();
-  res.violations = s.monitor.messages();
+  res.interlock_violations = s.monitor->violations();
+  res.violations = s.monitor->messages();
+  for (std::size_t i = 0; i < sim::kPlantRuleCount; ++i)
+    res.violations_by_rule[i] = s.monitor->violations(static_cast<sim::PlantRule>(i));
+  res.reactions = s.monitor->reactions();
+  res.coverage = s.monitor->coverage();
   res.sim_seconds = hal::ns_to_s(s.clock.now() - s.t0);
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   res.end_state = app::to_string(s.cell->state());

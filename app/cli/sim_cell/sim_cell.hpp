@@ -3,12 +3,14 @@
 // (app/core) with its real drivers, the valve-terminal simulator behind a
 // real Modbus TCP server on 127.0.0.1 (or in process, for the fault matrix),
 // both robot simulators on the virtual CAN bus, the scanner and carcass
-// models, and an interlock monitor that watches the simulated plant.
+// models, and the plant monitor (sim/plant_monitor) that judges the interlock
+// table from the simulated plant alone.
 //
 // One step() advances simulated time by the control period: the devices
 // first, then one Modbus exchange in lockstep, then the Cell's cycle. The
 // "operator" resets and starts the cell; nobody answers a Hold, so a carcass
 // that ends Held is reported aborted and the run ends.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -16,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "app/cli/sim_cell/interlock_monitor.hpp"
 #include "app/core/cell/cell.hpp"
 #include "config/cell_config.hpp"
+#include "sim/plant_monitor/plant_monitor.hpp"
 
 namespace ovicut::cli {
 
@@ -62,12 +64,18 @@ struct SimRunOptions {
     Pose X, Y;
   };
   std::optional<Calibration> calibration;
+  // Mutation tests only (app/core/safety_mutation): a deliberately broken controller.
+  const app::InterlockMutation* mutation = nullptr;
+  bool stop_on_violation = false;  // end the run at the plant monitor's first violation
 };
 
 struct SimRunResult {
   std::vector<app::CarcassResult> carcasses;
   std::uint64_t interlock_violations = 0;
   std::vector<std::string> violations;  // the first few, as text
+  std::array<std::uint64_t, sim::kPlantRuleCount> violations_by_rule{};
+  std::vector<sim::Reaction> reactions;  // must-stop episodes and their measured reactions
+  sim::PlantCoverage coverage;           // what the plant monitor could not see
   std::uint64_t steps = 0;
   double sim_seconds = 0;
   double wall_seconds = 0;

@@ -61,8 +61,10 @@ bool Cell::command(Command c, const char** why) {
 void Cell::step(hal::Nanos now) {
   now_ = now;
   read_inputs(now);
+  InterlockMutator::blind(*this);
   judge_alarms(now);
   step_state(now);
+  InterlockMutator::act(*this, now);
   write_outputs(now);
 }
 
@@ -103,6 +105,7 @@ void Cell::read_inputs(hal::Nanos now) {
 }
 
 void Cell::raise(AlarmCode c, hal::Nanos now, std::int32_t detail, const char* rule) {
+  if (InterlockMutator::drops(*this, rule)) return;
   if (!alarms_.raise(c, now, carcass_id_, detail)) return;
   obs_.on_alarm(alarms_[alarms_.size() - 1], rule);
   if (in_carcass_ && result_.alarm_count < static_cast<int>(result_.alarms.size())) {
@@ -302,23 +305,24 @@ void Cell::write_outputs(hal::Nanos now) {
   drivers::VtOutputs out{};
   clamps_.step(now, vt_in_, out);
   out.cutter_on = cutter_cmd_;
+  const bool skip_i5 = InterlockMutator::outputs(*this, out);
   // Every coil that would be on passes the table; stopping is always allowed.
   for (int k = 0; k < 2; ++k) {
     const auto ku = static_cast<std::size_t>(k);
-    if (out.clamp_close[ku] && out.clamp_open[ku]) {
+    if (out.clamp_close[ku] && out.clamp_open[ku] && !skip_i5) {
       out.clamp_close[ku] = out.clamp_open[ku] = false;
       ++refused_;
       raise(AlarmCode::InterlockRefused, now, k + 1, "I5");
     }
     if (out.clamp_open[ku]) {
-      if (const InterlockRule* r = check(Request{RequestKind::ClampOpen, Robot::Cutting, false}, in_)) {
+      if (const InterlockRule* r = InterlockMutator::gate(*this, Request{RequestKind::ClampOpen, Robot::Cutting, false})) {
         out.clamp_open[ku] = false;
         ++refused_;
         raise(AlarmCode::InterlockRefused, now, k + 1, r->id);
       }
     }
     if (out.clamp_close[ku]) {
-      if (const InterlockRule* r = check(Request{RequestKind::ClampClose, Robot::Cutting, false}, in_)) {
+      if (const InterlockRule* r = InterlockMutator::gate(*this, Request{RequestKind::ClampClose, Robot::Cutting, false})) {
         out.clamp_close[ku] = false;
         ++refused_;
         raise(AlarmCode::InterlockRefused, now, k + 1, r->id);
@@ -328,7 +332,7 @@ void Cell::write_outputs(hal::Nanos now) {
   if (out.cutter_on) {
     if (!runs_cycle(state_)) {
       out.cutter_on = false;
-    } else if (const InterlockRule* r = check(Request{RequestKind::CutterOn, Robot::Cutting, false}, in_)) {
+    } else if (const InterlockRule* r = InterlockMutator::gate(*this, Request{RequestKind::CutterOn, Robot::Cutting, false})) {
       out.cutter_on = false;
       cutter_cmd_ = false;
       ++refused_;

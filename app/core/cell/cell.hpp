@@ -25,6 +25,8 @@
 #include "app/core/cell/packml.hpp"
 #include "app/core/cell/phases.hpp"
 #include "app/core/cell/plan_service.hpp"
+#include "app/core/safety_mutation/interlock_mutation.hpp"
+#include "app/core/safety_mutation/interlock_mutator.hpp"
 #include "config/cell_config.hpp"
 #include "drivers/clamp_bank/clamp_bank.hpp"
 #include "drivers/robot_link/robot_link.hpp"
@@ -68,6 +70,8 @@ struct CellOptions {
   // of production; where it saves calib.json ("": [calibration] file).
   bool calibrate = false;
   std::string calibration_file;
+  // Mutation tests only: a deliberately broken controller (interlock_mutation.hpp).
+  const InterlockMutation* mutation = nullptr;
 };
 
 class Cell final : public drivers::CommandGate {
@@ -123,6 +127,7 @@ class Cell final : public drivers::CommandGate {
   bool permit(const drivers::RobotLink& link, drivers::RobotCommand cmd, int arg) override;
 
  private:
+  friend struct InterlockMutator;  // the mutation tests' hooks (app/core/safety_mutation)
   void read_inputs(hal::Nanos now);
   void judge_alarms(hal::Nanos now);
   void raise(AlarmCode c, hal::Nanos now, std::int32_t detail = 0, const char* rule = "");
@@ -189,6 +194,7 @@ class Cell final : public drivers::CommandGate {
   bool calib_requested_ = false;
   bool calib_mode_ = false;  // the interlock table's Mode::Calibration
   std::uint32_t calibrations_done_ = 0;
+  bool mutant_acted_ = false, mutant_outputs_ = false;  // InterlockMutator
 };
 
 }  // namespace ovicut::app

@@ -16,7 +16,7 @@ bool Cell::permit(const drivers::RobotLink& link, drivers::RobotCommand cmd, int
   // Motion only in the states that move robots: the cycle, resetting (park), completing.
   const bool state_moves = state_ == State::Execute || state_ == State::Resetting || state_ == State::Completing ||
                            state_ == State::Suspending;
-  const InterlockRule* rule = check(r, in_);
+  const InterlockRule* rule = InterlockMutator::gate(*this, r);
   if (rule == nullptr && state_moves) return true;
   ++refused_;
   raise(AlarmCode::InterlockRefused, now_, static_cast<std::int32_t>(r.robot), rule != nullptr ? rule->id : "state");
