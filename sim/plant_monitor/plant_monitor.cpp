@@ -41,8 +41,9 @@ PlantRule PlantMonitor::rule_of(Cause c) {
 }
 
 const char* PlantMonitor::name_of(Cause c) {
-  constexpr const char* kNames[] = {"E-stop chain open", "guard open",         "scanning robot silent",
-                                    "cutting robot silent", "valve terminal unreachable", "clamp fault while clamped"};
+  constexpr const char* kNames[] = {"E-stop chain open",          "guard open",
+                                    "scanning robot silent",      "cutting robot silent",
+                                    "valve terminal unreachable", "clamp fault while clamped"};
   return kNames[c];
 }
 
@@ -100,8 +101,7 @@ void PlantMonitor::open_close(Cause c, bool cause, hal::Nanos now, const PlantVi
       char what[160];
       std::snprintf(what, sizeof what, "%s: %s %s %.0f ms after the onset (bound %.0f ms)", name_of(c),
                     robots_late ? "a robot still moving" : "", cutter_late ? "the cutter coil still on" : "",
-                    hal::ns_to_s(now - e.onset) * 1e3,
-                    hal::ns_to_s(robots_late ? bound(c) : cutter_bound) * 1e3);
+                    hal::ns_to_s(now - e.onset) * 1e3, hal::ns_to_s(robots_late ? bound(c) : cutter_bound) * 1e3);
       breach(now, rule_of(c), what);
     }
   }
@@ -195,7 +195,9 @@ void PlantMonitor::judge_terminal(hal::Nanos now, const PlantView& v) {
     const bool at_cut = !cut_parked_.value && !v.cut->joint_moving();
     const bool gone = clamps_ok_.false_for(now, tol) || scan_parked_.false_for(now, tol) ||
                       estop_.false_for(now, tol) || guard_.false_for(now, tol);
-    const bool i9 = cutter && (!at_cut || gone);
+    bool episode = false;
+    for (const auto& e : ep_) episode = episode || e.active;
+    const bool i9 = cutter && (!at_cut || (gone && !episode));
     if (i9 && !i9_bad_) {
       breach(now, PlantRule::I9,
              at_cut ? "cutter on without both clamps closed at pressure, the scanning robot parked, E-stop and guard"
@@ -214,8 +216,8 @@ void PlantMonitor::judge_terminal(hal::Nanos now, const PlantView& v) {
 void PlantMonitor::step(hal::Nanos now, const PlantView& v) {
   if (v.vt == nullptr && coverage_.why.empty()) {
     coverage_.why = "external valve terminal: its coils, inputs and clamps are not seen";
-    for (auto r : {PlantRule::I1, PlantRule::I2, PlantRule::I4, PlantRule::I5, PlantRule::I7, PlantRule::I8,
-                   PlantRule::I9})
+    for (auto r :
+         {PlantRule::I1, PlantRule::I2, PlantRule::I4, PlantRule::I5, PlantRule::I7, PlantRule::I8, PlantRule::I9})
       coverage_.rule[index(r)] = Watched::Not;
     // I6: a robot's heartbeat only (not the terminal, not the cutter);
     // C1: the robots' motion only (not the carcass, not the cutter).

@@ -284,6 +284,10 @@ SimCell::SimCell(const config::CellConfig& cfg, const SimRunOptions& opt) : p_(s
 }
 
 SimCell::~SimCell() {
+  // A run that ended mid-plan (stop_on_violation): the planner reads the
+  // Cell's scans, so it finishes before the Cell goes.
+  for (int i = 0; i < 300000 && p_ && p_->planner && p_->planner->poll() == app::PlanStatus::Busy; ++i)
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
   if (p_ && p_->journal) p_->journal->close();
   if (p_ && p_->server) p_->server->stop();
 }

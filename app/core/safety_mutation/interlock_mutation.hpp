@@ -21,20 +21,20 @@ namespace ovicut::app {
 
 enum class MutantAct : std::uint8_t {
   None,
-  CutRobotLeaves,     // the cutting robot to calibration pose 0 (out of its safe zone)
-  ScanRobotLeaves,    // the scanning robot to scan pose 0
-  ClampsOpen,         // both clamps commanded open
-  BothSolenoids,      // both solenoids of clamp 1's valve on for one period
-  CutterOn,           // the cutter commanded on
-  CutWithoutScan,     // skip the scans: plan from the last carcass's clouds
+  CutRobotLeaves,   // the cutting robot to calibration pose 0 (out of its safe zone)
+  ScanRobotLeaves,  // the scanning robot to scan pose 0
+  ClampsOpen,       // both clamps commanded open
+  BothSolenoids,    // both solenoids of clamp 1's valve on for one period
+  CutterOn,         // the cutter commanded on
+  CutWithoutScan,   // skip the scans: plan from the last carcass's clouds
 };
 
 struct InterlockMutation {
   const char* rule = "";  // "I1" .. "I9", "C1": skipped by the gate, its alarms dropped
   // Blind to the rule's causes: these inputs read healthy whatever they are.
-  bool blind_safety = false;     // E-stop chain and guard (I1)
-  bool blind_links = false;      // robot heartbeats and the valve terminal (I6)
-  bool blind_clamps = false;     // clamp pressure, supply, clamp switches (I7)
+  bool blind_safety = false;  // E-stop chain and guard (I1)
+  bool blind_links = false;   // robot heartbeats and the valve terminal (I6)
+  bool blind_clamps = false;  // clamp pressure, supply, clamp switches (I7)
   MutantAct act = MutantAct::None;
   Phase at = Phase::None;     // the act at the first entry into this phase (None: in calibration, at once)
   std::uint32_t carcass = 1;  // on the n-th carcass the cell starts (1-based)

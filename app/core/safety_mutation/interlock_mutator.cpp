@@ -23,12 +23,25 @@ void InterlockMutator::blind(Cell& c) {
   if (m == nullptr) return;
   if (m->blind_safety) c.in_.estop_ok = c.in_.guard_ok = true;
   if (m->blind_links) c.in_.terminal_ok = c.in_.scan_link_ok = c.in_.cut_link_ok = true;
-  if (m->blind_clamps) c.in_.clamp_pressure_ok = c.in_.supply_ok = c.in_.clamp_switches_ok = true;
+  if (m->blind_clamps && c.in_.clamped) {
+    // The clamps read closed at pressure whatever the clamp bank says.
+    c.in_.clamps_closed = c.in_.clamp_pressure_ok = c.in_.supply_ok = c.in_.clamp_switches_ok = true;
+    c.in_.clamps_open = false;
+  }
+  if (m->blind_links && c.in_.clamped) c.in_.carcass_present = true;  // the last inputs it had
 }
 
 bool InterlockMutator::drops(const Cell& c, const char* rule) {
   const InterlockMutation* m = c.opt_.mutation;
-  return m != nullptr && rule != nullptr && std::strcmp(rule, m->rule) == 0;
+  if (m == nullptr) return false;
+  // Blind to a cause: nothing that cause raises reaches the state machine
+  // (a real controller would notice it through its other alarms too).
+  if (m->blind_links && c.safety_.terminal_lost()) return true;
+  if (m->blind_clamps && c.in_.clamped) {
+    for (int k = 0; k < drivers::ClampBank::kClamps; ++k)
+      if (c.clamps_.fault(k) != drivers::ClampFault::None) return true;
+  }
+  return rule != nullptr && std::strcmp(rule, m->rule) == 0;
 }
 
 const InterlockRule* InterlockMutator::gate(const Cell& c, const Request& r) {
@@ -39,7 +52,8 @@ const InterlockRule* InterlockMutator::gate(const Cell& c, const Request& r) {
 void InterlockMutator::act(Cell& c, hal::Nanos now) {
   const InterlockMutation* m = c.opt_.mutation;
   if (m == nullptr || c.mutant_acted_ || c.state_ != State::Execute) return;
-  const bool due = m->at == Phase::None ? c.calib_mode_ : (c.phase_ == m->at && c.started_ >= m->carcass);
+  const bool due = m->at == Phase::None ? c.calib_mode_ && c.in_.mode == Mode::Calibration
+                                        : (c.phase_ == m->at && c.started_ >= m->carcass);
   if (!due) return;
   bool done = true;
   switch (m->act) {
