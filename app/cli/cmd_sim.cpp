@@ -222,9 +222,9 @@ int run_sim(const config::CellConfig& cfg, const SimOptions& o) {
   const std::string violations =
       r.coverage.complete()
           ? "interlock violations " + std::to_string(r.interlock_violations)
-          : "interlock violations " + std::to_string(r.interlock_violations) + " in the rules monitored; NOT monitored: " +
-                r.coverage.list(sim::Watched::Not) + ", in part only: " + r.coverage.list(sim::Watched::Partly) +
-                " (" + r.coverage.why + ")";
+          : "interlock violations " + std::to_string(r.interlock_violations) +
+                " in the rules monitored; NOT monitored: " + r.coverage.list(sim::Watched::Not) +
+                ", in part only: " + r.coverage.list(sim::Watched::Partly) + " (" + r.coverage.why + ")";
   std::printf(
       "ovicut sim: %zu carcass(es), %d completed, %zu aborted; cycle time mean %.1f s, max %.1f s; "
       "%.1f s simulated in %.1f s; %s; end state %s\n",

@@ -315,14 +315,16 @@ void Cell::write_outputs(hal::Nanos now) {
       raise(AlarmCode::InterlockRefused, now, k + 1, "I5");
     }
     if (out.clamp_open[ku]) {
-      if (const InterlockRule* r = InterlockMutator::gate(*this, Request{RequestKind::ClampOpen, Robot::Cutting, false})) {
+      if (const InterlockRule* r =
+              InterlockMutator::gate(*this, Request{RequestKind::ClampOpen, Robot::Cutting, false})) {
         out.clamp_open[ku] = false;
         ++refused_;
         raise(AlarmCode::InterlockRefused, now, k + 1, r->id);
       }
     }
     if (out.clamp_close[ku]) {
-      if (const InterlockRule* r = InterlockMutator::gate(*this, Request{RequestKind::ClampClose, Robot::Cutting, false})) {
+      if (const InterlockRule* r =
+              InterlockMutator::gate(*this, Request{RequestKind::ClampClose, Robot::Cutting, false})) {
         out.clamp_close[ku] = false;
         ++refused_;
         raise(AlarmCode::InterlockRefused, now, k + 1, r->id);
@@ -332,7 +334,8 @@ void Cell::write_outputs(hal::Nanos now) {
   if (out.cutter_on) {
     if (!runs_cycle(state_)) {
       out.cutter_on = false;
-    } else if (const InterlockRule* r = InterlockMutator::gate(*this, Request{RequestKind::CutterOn, Robot::Cutting, false})) {
+    } else if (const InterlockRule* r =
+                   InterlockMutator::gate(*this, Request{RequestKind::CutterOn, Robot::Cutting, false})) {
       out.cutter_on = false;
       cutter_cmd_ = false;
       ++refused_;
