@@ -66,6 +66,8 @@ inline std::string run_config_text(const std::string& dir, const RunRigPorts& p)
   t = set_key(t, "paths", "status", quoted(dir + "/ovicut.status"));
   t = set_key(t, "paths", "control_socket", quoted(dir + "/ovicut.sock"));
   t = set_key(t, "paths", "output_dir", quoted(dir + "/out"));
+  // No web page: the cases run in parallel and a fixed port would collide.
+  t = set_key(t, "hmi", "listen", quoted(""));
   return t;
 }
 
