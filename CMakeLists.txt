@@ -15,12 +15,23 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(OVICUT_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(OVICUT_BUILD_TESTS "Build the tests" ON)
 option(OVICUT_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(OVICUT_FUZZ "Build only the libFuzzer targets (tests/fuzz; clang, preset fuzz)" OFF)
+if(OVICUT_FUZZ)
+  set(OVICUT_BUILD_TESTS OFF)
+  set(OVICUT_BUILD_BENCHMARKS OFF)
+endif()
 
 include(cmake/Warnings.cmake)
 include(cmake/Dependencies.cmake)
 include(cmake/Layers.cmake)
 
 enable_testing()
+
+# The fuzz build compiles the parsers' sources in tests/fuzz and nothing else.
+if(OVICUT_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 # One static library per layer; the link graph is the layering
 # (docs/architecture.md). Order matters: a layer only sees the ones above it.

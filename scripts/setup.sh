@@ -10,8 +10,9 @@ build_pkgs=(build-essential cmake ninja-build pkg-config git
   libgtest-dev libgmock-dev libbenchmark-dev)
 # mbpoll: a standard Modbus client against the valve-terminal simulator;
 # qemu/busybox/cpio: the kernel CAN tests in a Debian kernel under qemu;
-# clang-format: the format check (tests/format).
-test_pkgs=(mbpoll qemu-system-x86 busybox-static cpio kmod xz-utils zstd clang-format)
+# clang-format: the format check (tests/format); clang-14 + libfuzzer-14-dev:
+# the libFuzzer targets (tests/fuzz, scripts/test-fuzz.sh).
+test_pkgs=(mbpoll qemu-system-x86 busybox-static cpio kmod xz-utils zstd clang-format clang-14 libfuzzer-14-dev)
 # The plan benchmark (scripts/bench-plan.sh): PCL side by side, process
 # start with hyperfine, peak RSS with /usr/bin/time. Never needed to build.
 bench_pkgs=(libpcl-dev hyperfine time)

@@ -61,6 +61,12 @@ void LibmodbusMaster::close() {
   state_.store(ModbusConnectionState::Disconnected, std::memory_order_release);
 }
 
+void LibmodbusMaster::adopt_socket(int fd) {
+  modbus_close(ctx_);
+  modbus_set_socket(ctx_, fd);
+  state_.store(ModbusConnectionState::Connected, std::memory_order_release);
+}
+
 void LibmodbusMaster::enter_backoff() {
   modbus_close(ctx_);
   next_attempt_ = clock_.now() + delay_;

@@ -64,6 +64,12 @@ class LibmodbusMaster final : public ModbusMaster {
   [[nodiscard]] ModbusConnectionState state() const override { return state_.load(std::memory_order_acquire); }
   void close() override;
 
+  // Takes an already connected stream socket (TCP transport) as the link:
+  // state Connected, the master closes it on the next failure or close().
+  // For tests and the response fuzzer (tests/fuzz), which answer from the
+  // other end of a socketpair; the cell always connects by host and port.
+  void adopt_socket(int fd);
+
   // Diagnostics (owner thread).
   [[nodiscard]] Nanos backoff_delay() const { return delay_; }        // the delay the next failure will use
   [[nodiscard]] Nanos next_attempt() const { return next_attempt_; }  // valid in Backoff

@@ -9,30 +9,20 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <bit>
 #include <cerrno>
-#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
+#include "hal/linux/scanner_wire.hpp"
+
 namespace ovicut::hal {
 namespace {
 
-static_assert(std::endian::native == std::endian::little, "the scanner link is little-endian on the wire");
-static_assert(sizeof(cloud::Point) == 12, "a cloud point is 3 packed float32");
-
-constexpr std::uint32_t kMagic = 0x4353564Fu;  // "OVSC" as read little-endian
-constexpr std::uint32_t kKindCloud = 1, kKindTarget = 2, kKindError = 3;
-constexpr std::size_t kHeaderBytes = 16, kPointBytes = 12, kTargetBytes = 16 * sizeof(double);
+namespace wire = scanner_wire;
+static_assert(sizeof(cloud::Point) == wire::kPointBytes, "a cloud point is 3 packed float32");
 constexpr Nanos kConnectTimeout = ms_to_ns(1000);
 constexpr Nanos kIdleWait = ms_to_ns(100);
-
-std::uint32_t u32_at(const unsigned char* p) {
-  std::uint32_t v;
-  std::memcpy(&v, p, 4);
-  return v;
-}
 
 int poll_ms(Nanos remaining) {
   if (remaining <= 0) return 0;
@@ -176,46 +166,41 @@ void TcpScanner::do_job(Nanos deadline) {
   };
   if (Io r = write_all(line.data(), static_cast<std::size_t>(len), deadline); r != Io::Ok) return io_fail(r);
 
-  std::array<unsigned char, kHeaderBytes> h{};
+  std::array<unsigned char, wire::kHeaderBytes> h{};
   if (Io r = read_exact(h.data(), h.size(), deadline); r != Io::Ok) return io_fail(r);
-  const std::uint32_t magic = u32_at(&h[0]), seq = u32_at(&h[4]), kind = u32_at(&h[8]);
-  const std::size_t bytes = u32_at(&h[12]);
-  if (magic != kMagic || seq != seq_) return protocol_fail();
-
-  if (kind == kKindError) {
-    const std::size_t keep = std::min(bytes, kMaxErrorText);
-    error_text_.fill('\0');
-    if (Io r = read_exact(error_text_.data(), keep, deadline); r != Io::Ok) return io_fail(r);
-    if (Io r = discard(bytes - keep, deadline); r != Io::Ok) return io_fail(r);
-    return finish(ScanError::Bridge);
-  }
-  if (scan) {
-    if (kind != kKindCloud || bytes % kPointBytes != 0) return protocol_fail();
-    const std::size_t n = bytes / kPointBytes;
-    const std::size_t take = std::min(n, out_->capacity());
-    (void)out_->resize(take);  // within the capacity: no allocation
-    if (Io r = read_exact(out_->data(), take * kPointBytes, deadline); r != Io::Ok) {
-      out_->clear();
-      return io_fail(r);
+  const wire::ReplyHeader hdr = wire::decode_header(h.data());
+  const std::size_t bytes = hdr.length;
+  switch (wire::judge(hdr, seq_, scan)) {
+    case wire::Verdict::Protocol:
+      return protocol_fail();
+    case wire::Verdict::Error: {
+      const std::size_t keep = std::min(bytes, kMaxErrorText);
+      error_text_.fill('\0');
+      if (Io r = read_exact(error_text_.data(), keep, deadline); r != Io::Ok) return io_fail(r);
+      if (Io r = discard(bytes - keep, deadline); r != Io::Ok) return io_fail(r);
+      return finish(ScanError::Bridge);
     }
-    if (Io r = discard((n - take) * kPointBytes, deadline); r != Io::Ok) return io_fail(r);
-    delay_ = opt_.reconnect_min;
-    return finish(n > take ? ScanError::Capacity : ScanError::None);
+    case wire::Verdict::Cloud: {
+      const std::size_t n = bytes / wire::kPointBytes;
+      const std::size_t take = std::min(n, out_->capacity());
+      (void)out_->resize(take);  // within the capacity: no allocation
+      if (Io r = read_exact(out_->data(), take * wire::kPointBytes, deadline); r != Io::Ok) {
+        out_->clear();
+        return io_fail(r);
+      }
+      if (Io r = discard((n - take) * wire::kPointBytes, deadline); r != Io::Ok) return io_fail(r);
+      delay_ = opt_.reconnect_min;
+      return finish(n > take ? ScanError::Capacity : ScanError::None);
+    }
+    case wire::Verdict::Target:
+      break;
   }
-  if (kind != kKindTarget || bytes != kTargetBytes) return protocol_fail();
-  double m[16];
-  if (Io r = read_exact(m, sizeof m, deadline); r != Io::Ok) return io_fail(r);
+  std::array<unsigned char, wire::kTargetBytes> m{};
+  if (Io r = read_exact(m.data(), m.size(), deadline); r != Io::Ok) return io_fail(r);
   delay_ = opt_.reconnect_min;
-  Mat4 M;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) M(r, c) = m[r * 4 + c];
-  const Pose P = Pose::from_matrix(M);
-  const bool finite = M.allFinite();
-  const bool rigid = finite && std::abs(M(3, 0)) + std::abs(M(3, 1)) + std::abs(M(3, 2)) < 1e-9 &&
-                     std::abs(M(3, 3) - 1.0) < 1e-9 && (P.R * P.R.transpose() - Mat3::Identity()).norm() < 1e-4 &&
-                     P.R.determinant() > 0;
-  if (!rigid) return finish(ScanError::BadPose);
-  target_ = P;
+  const std::optional<Pose> P = wire::decode_target(m.data());
+  if (!P) return finish(ScanError::BadPose);
+  target_ = *P;
   finish(ScanError::None);
 }
 
