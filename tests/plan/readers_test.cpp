@@ -79,6 +79,33 @@ TEST(ScanReader, DoubleCoordinates) {
   EXPECT_EQ(r.cloud()[0], cloud::Point(1.25f, 2.5f, -3.75f));
 }
 
+// Fuzz findings (tests/fuzz/corpus/fuzz_ply, fuzz_xyz: regress_*): an
+// element count beyond size_t, and coordinates finite as double but beyond
+// float's range (the cloud is float: they would become infinite).
+TEST(ScanReader, FuzzFindingsAreRefusedWithTheirPlace) {
+  EXPECT_EQ(refuse("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float "
+                   "z\nelement face 1333333333333333333333333\nproperty list uchar int i\nend_header\n1 2 3\n"),
+            "scan.ply:7: count larger than the data: element face declares 1333333333333333333333333 rows in a file "
+            "of 171 bytes");
+  EXPECT_EQ(refuse("1 3 4e61\n", false), "scan.ply:1: NaN or infinite coordinate");
+  EXPECT_EQ(refuse("1 -3.5e38 4\n", false), "scan.ply:1: NaN or infinite coordinate");
+  EXPECT_EQ(refuse("ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\nproperty double y\nproperty double "
+                   "z\nend_header\n0 1e300 0\n"),
+            "scan.ply:8: NaN or infinite coordinate");
+  std::string h =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty double x\nproperty double y\nproperty double "
+      "z\nend_header\n";
+  const std::size_t data0 = h.size();
+  const double v[3] = {1.0, -1e39, 2.0};
+  h.append(reinterpret_cast<const char*>(v), 24);
+  EXPECT_EQ(refuse(h), "scan.ply: byte " + std::to_string(data0) + ": NaN or infinite coordinate in vertex 0");
+  // Float's largest value itself is still a coordinate.
+  ScanReader r;
+  r.reserve(2);
+  ASSERT_TRUE(r.parse(bytes("1 3.4e38 -3.4e38\n"), "ok.xyz", false).has_value());
+  EXPECT_EQ(r.cloud()[0].y(), 3.4e38f);
+}
+
 TEST(ScanReader, RefusesMalformedFiles) {
   std::vector<std::array<float, 3>> pts{{1, 2, 3}, {4, 5, 6}};
   EXPECT_EQ(refuse("plx\n"), "scan.ply:1: bad header: first line is not \"ply\"");

@@ -94,6 +94,15 @@ TEST(JournalFormat, UtcTimeStampsRoundTrip) {
     EXPECT_EQ(back, s * 1'000'000'000);
   }
   EXPECT_FALSE(parse_utc_ns("2026-13-13T10:00:00.123456789Z", back));
+  // Fuzz finding (tests/fuzz/corpus/fuzz_journal/regress_year_1013.txt): a
+  // year before 1970 or past int64 ns overflowed; now refused, and the
+  // extremes that fit read back.
+  EXPECT_FALSE(parse_utc_ns("1013-12-13T10:00:02.000000000Z", back));
+  EXPECT_FALSE(parse_utc_ns("1969-12-31T23:59:59.999999999Z", back));
+  EXPECT_FALSE(parse_utc_ns("9999-12-31T23:59:59.999999999Z", back));
+  ASSERT_TRUE(parse_utc_ns("2261-12-31T23:59:59.999999999Z", back));
+  format_utc_ns(back, b, sizeof b);
+  EXPECT_EQ(std::string(b, 30), "2261-12-31T23:59:59.999999999Z");
 }
 
 TEST(JournalFormat, LineShapeIsHumanReadableAndChecked) {

@@ -144,6 +144,9 @@ bool parse_utc_ns(std::string_view s, std::int64_t& ns) {
       !read_digits(s, 14, 2, mi) || !read_digits(s, 17, 2, se) || !read_digits(s, 20, 9, fr))
     return false;
   if (mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || se > 60) return false;
+  // int64 ns since 1970 reach 2262-04-11, and format_utc_ns prints nothing
+  // before 1970: other years would overflow or not read back (fuzz finding).
+  if (y < 1970 || y > 2261) return false;
   const std::int64_t days =
       days_from_civil(static_cast<std::int64_t>(y), static_cast<unsigned>(mo), static_cast<unsigned>(d));
   ns = ((days * 86400 + static_cast<std::int64_t>(h * 3600 + mi * 60 + se)) * 1'000'000'000) +

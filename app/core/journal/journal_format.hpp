@@ -53,7 +53,8 @@ bool parse_journal_line(std::string_view line, JournalRecord& out);
 // UTC time stamp "YYYY-MM-DDTHH:MM:SS.nnnnnnnnnZ" (30 characters) for ns since
 // 1970 (negative values print as 1970). Returns the length written.
 std::size_t format_utc_ns(std::int64_t ns, char* buf, std::size_t cap);
-// Inverse of format_utc_ns (exactly that shape); false if malformed.
+// Inverse of format_utc_ns (exactly that shape); false if malformed or the
+// year is outside 1970..2261 (what int64 ns since 1970 can hold).
 bool parse_utc_ns(std::string_view s, std::int64_t& ns);
 
 }  // namespace ovicut::app

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <string_view>
 #include <vector>
 
@@ -148,7 +149,10 @@ std::string at_byte(const std::string& name, std::size_t byte, const std::string
   return name + ": byte " + std::to_string(byte) + ": " + what;
 }
 
-bool finite3(double x, double y, double z) { return std::isfinite(x) && std::isfinite(y) && std::isfinite(z); }
+// Finite and within float's range: the cloud stores float, and a double
+// beyond FLT_MAX would become infinite (undefined behaviour; fuzz finding).
+bool coord_ok(double v) { return std::isfinite(v) && std::fabs(v) <= std::numeric_limits<float>::max(); }
+bool finite3(double x, double y, double z) { return coord_ok(x) && coord_ok(y) && coord_ok(z); }
 
 }  // namespace
 
@@ -185,6 +189,13 @@ bool parse_ply(std::span<const char> bytes, const std::string& name, std::size_t
       double c = 0;
       if (n != 3 || !to_double(t[2], c) || c < 0 || c != std::floor(c))
         return err = at_line(name, L.line, "bad header: element needs a name and a count"), false;
+      // Every row takes at least a byte (a line in ascii): a larger count
+      // cannot be in the file, and it must not reach a size_t (fuzz finding).
+      if (c > static_cast<double>(bytes.size()))
+        return err = at_line(name, L.line,
+                             "count larger than the data: element " + std::string(t[1]) + " declares " +
+                                 std::string(t[2]) + " rows in a file of " + std::to_string(bytes.size()) + " bytes"),
+               false;
       elems.push_back(Element{std::string(t[1]), static_cast<std::size_t>(c), L.line, {}});
       continue;
     }
@@ -322,9 +333,14 @@ bool parse_ply(std::span<const char> bytes, const std::string& name, std::size_t
         std::memcpy(v, rec + off[0], 12);
         x = v[0], y = v[1], z = v[2];
       } else {
-        x = static_cast<float>(load(rec + off[0], tx));
-        y = static_cast<float>(load(rec + off[1], ty));
-        z = static_cast<float>(load(rec + off[2], tz));
+        const double dx = load(rec + off[0], tx), dy = load(rec + off[1], ty), dz = load(rec + off[2], tz);
+        if (!finite3(dx, dy, dz)) {
+          out.clear();
+          return err = at_byte(name, pos + r * stride,
+                               "NaN or infinite coordinate in vertex " + std::to_string(r)),
+                 false;
+        }
+        x = static_cast<float>(dx), y = static_cast<float>(dy), z = static_cast<float>(dz);
       }
       if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) {
         out.clear();

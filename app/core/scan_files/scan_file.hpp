@@ -9,7 +9,8 @@
 // data "FILE: byte N: what":
 //   bad header (no "ply", unknown keyword or type, no x/y/z, x/y/z not float
 //   or double), unsupported format (binary_big_endian, unknown extension),
-//   a count larger than the data, a NaN or infinite coordinate, a bad
+//   a count larger than the data, a NaN or infinite coordinate (one beyond
+//   float's range counts as infinite: the cloud is float), a bad
 //   number, more points than the capacity.
 //
 // ScanReader owns its buffers: reserve() sizes them for the capacity; a file
