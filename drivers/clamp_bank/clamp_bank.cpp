@@ -58,12 +58,14 @@ const char* alarm_code(ClampFault f) {
   return "";
 }
 
-ClampBank::ClampBank(const config::ValveTerminalConfig& cfg)
+ClampBank::ClampBank(const config::ValveTerminalConfig& cfg, int debounce_ms)
     : pulse_(hal::ms_to_ns(cfg.pulse_ms)),
       stroke_timeout_(hal::ms_to_ns(cfg.stroke_timeout_ms)),
       settle_(hal::ms_to_ns(cfg.settle_ms)),
       min_clamp_kpa_(cfg.min_clamp_pressure_kpa),
-      min_supply_kpa_(cfg.min_supply_pressure_kpa) {}
+      min_supply_kpa_(cfg.min_supply_pressure_kpa),
+      sw_closed_{InputDebouncer(hal::ms_to_ns(debounce_ms)), InputDebouncer(hal::ms_to_ns(debounce_ms))},
+      sw_open_{InputDebouncer(hal::ms_to_ns(debounce_ms)), InputDebouncer(hal::ms_to_ns(debounce_ms))} {}
 
 void ClampBank::command_close() { pending_ = Command::Close; }
 void ClampBank::command_open() { pending_ = Command::Open; }
@@ -88,10 +90,17 @@ void ClampBank::set_fault(Clamp& c, ClampFault f, hal::Nanos now) {
   c.pressure_ok = false;
 }
 
-void ClampBank::step(hal::Nanos now, const VtInputs& in, VtOutputs& out) {
+void ClampBank::step(hal::Nanos now, const VtInputs& raw, VtOutputs& out) {
   const Command cmd = pending_;
   pending_ = Command::None;
-  supply_ok_ = in.valid && static_cast<int>(in.supply_kpa) >= min_supply_kpa_;
+  supply_ok_ = raw.valid && static_cast<int>(raw.supply_kpa) >= min_supply_kpa_;
+  VtInputs in = raw;  // the rules below see the debounced switches only
+  for (std::size_t k = 0; k < kClamps; ++k) {
+    sw_closed_[k].step(now, raw.valid, raw.clamp_closed[k]);
+    sw_open_[k].step(now, raw.valid, raw.clamp_open[k]);
+    in.clamp_closed[k] = sw_closed_[k].value();
+    in.clamp_open[k] = sw_open_[k].value();
+  }
   for (int i = 0; i < kClamps; ++i) {
     Clamp& c = c_[idx(i)];
     step_clamp(c, i, now, in, cmd);

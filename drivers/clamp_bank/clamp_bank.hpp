@@ -28,6 +28,12 @@
 // (terminal unreachable or stale) -> TerminalLost for every clamp that is not
 // Unknown at rest; the bistable valves hold, the solenoids are written off.
 //
+// Debounce: the four limit switches pass an InputDebouncer each
+// (debounce_ms, interfaces.md: 20 ms) before any of the rules above sees
+// them, so a bounce shorter than the debounce (a single sample) raises no
+// SensorDisagree and completes no stroke; the debounced values are
+// switch_closed()/switch_open().
+//
 // I5: the two solenoids of one valve are never on together. By construction
 // a clamp has at most one pulse; step() also checks its output and, should it
 // ever find both on, switches both off, counts it (i5_violations()) and
@@ -44,6 +50,7 @@
 #include <cstdint>
 
 #include "config/cell_config.hpp"
+#include "drivers/safety/input_debouncer.hpp"
 #include "drivers/valve_terminal/process_image.hpp"
 #include "hal/clock.hpp"
 
@@ -62,7 +69,8 @@ class ClampBank {
  public:
   static constexpr int kClamps = 2;
 
-  explicit ClampBank(const config::ValveTerminalConfig& cfg);
+  // debounce_ms: [safety] debounce_ms, the input debounce of every digital input.
+  explicit ClampBank(const config::ValveTerminalConfig& cfg, int debounce_ms = config::SafetyConfig{}.debounce_ms);
 
   void command_close();
   void command_open();
@@ -80,6 +88,9 @@ class ClampBank {
   [[nodiscard]] bool pressure_ok() const;
   [[nodiscard]] bool supply_ok() const { return supply_ok_; }
   [[nodiscard]] std::uint32_t i5_violations() const { return i5_violations_; }
+  // The debounced limit switches of the last step.
+  [[nodiscard]] bool switch_closed(int i) const { return sw_closed_[idx(i)].value(); }
+  [[nodiscard]] bool switch_open(int i) const { return sw_open_[idx(i)].value(); }
 
  private:
   enum class Command : std::uint8_t { None, Close, Open };
@@ -100,6 +111,7 @@ class ClampBank {
   hal::Nanos pulse_, stroke_timeout_, settle_;
   int min_clamp_kpa_, min_supply_kpa_;
   std::array<Clamp, kClamps> c_{};
+  std::array<InputDebouncer, kClamps> sw_closed_, sw_open_;
   Command pending_ = Command::None;
   bool supply_ok_ = false;
   std::uint32_t i5_violations_ = 0;

@@ -38,13 +38,15 @@ void Debouncer::step(hal::Nanos now, bool valid, bool raw) {
 SafetyInputs::SafetyInputs(const config::SafetyConfig& cfg)
     : estop_(hal::ms_to_ns(cfg.debounce_ms)),
       guard_(hal::ms_to_ns(cfg.debounce_ms)),
-      cutter_(hal::ms_to_ns(cfg.debounce_ms)) {}
+      cutter_(hal::ms_to_ns(cfg.debounce_ms)),
+      carcass_(hal::ms_to_ns(cfg.debounce_ms)) {}
 
 void SafetyInputs::step(hal::Nanos now, const VtInputs& in) {
   valid_ = in.valid;
   estop_.step(now, in.valid, in.estop_ok);
   guard_.step(now, in.valid, in.guard_ok);
   cutter_.step(now, in.valid, in.cutter_running);
+  carcass_.step(now, in.valid, in.carcass_present);
 }
 
 bool SafetyInputs::motion_permitted() const {

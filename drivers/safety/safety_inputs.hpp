@@ -19,11 +19,15 @@
 // terminal_lost() (I6): the latest inputs were invalid; the cell holds (this
 // is not an E-stop: estop() is Unknown, not Tripped).
 //
+// carcass_present(): the carcass-present input through an InputDebouncer
+// (input_debouncer.hpp); false while the inputs are invalid.
+//
 // step() is allocation-free; time is the caller's (monotonic ns).
 #include <array>
 #include <cstdint>
 
 #include "config/cell_config.hpp"
+#include "drivers/safety/input_debouncer.hpp"
 #include "drivers/valve_terminal/process_image.hpp"
 #include "hal/clock.hpp"
 
@@ -65,9 +69,11 @@ class SafetyInputs {
   [[nodiscard]] bool terminal_lost() const { return !valid_; }
   [[nodiscard]] bool estop_tripped() const { return estop_.state() == SignalState::Tripped; }
   [[nodiscard]] bool guard_open() const { return guard_.state() == SignalState::Tripped; }
+  [[nodiscard]] bool carcass_present() const { return valid_ && carcass_.value(); }
 
  private:
   Debouncer estop_, guard_, cutter_;
+  InputDebouncer carcass_;
   bool valid_ = false;
 };
 

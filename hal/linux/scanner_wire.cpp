@@ -15,9 +15,7 @@ std::uint32_t u32_at(const unsigned char* p) {
 }
 }  // namespace
 
-ReplyHeader decode_header(const unsigned char* h) {
-  return {u32_at(h), u32_at(h + 4), u32_at(h + 8), u32_at(h + 12)};
-}
+ReplyHeader decode_header(const unsigned char* h) { return {u32_at(h), u32_at(h + 4), u32_at(h + 8), u32_at(h + 12)}; }
 
 Verdict judge(const ReplyHeader& h, std::uint32_t seq, bool scan) {
   if (h.magic != kMagic || h.seq != seq) return Verdict::Protocol;

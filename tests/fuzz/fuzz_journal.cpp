@@ -23,8 +23,8 @@ using ovicut::app::JournalRecord;
 
 bool same(const JournalRecord& x, const JournalRecord& y) {
   return x.type == y.type && x.state == y.state && x.phase == y.phase && x.code == y.code &&
-         x.carcass_id == y.carcass_id && x.wall_ns == y.wall_ns && x.mono_ns == y.mono_ns && x.a == y.a &&
-         x.b == y.b && std::strcmp(x.text, y.text) == 0;
+         x.carcass_id == y.carcass_id && x.wall_ns == y.wall_ns && x.mono_ns == y.mono_ns && x.a == y.a && x.b == y.b &&
+         std::strcmp(x.text, y.text) == 0;
 }
 
 void round_trip(const JournalRecord& r) {

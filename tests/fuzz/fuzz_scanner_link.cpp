@@ -35,9 +35,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (scan || h.length != wire::kTargetBytes) std::abort();
       if (have < wire::kTargetBytes) return 0;  // the socket would wait for the rest
       const auto pose = wire::decode_target(payload);
-      if (pose && (!pose->R.allFinite() || !pose->t.allFinite() ||
-                   (pose->R * pose->R.transpose() - ovicut::Mat3::Identity()).norm() > 1e-4 ||
-                   pose->R.determinant() <= 0))
+      if (pose &&
+          (!pose->R.allFinite() || !pose->t.allFinite() ||
+           (pose->R * pose->R.transpose() - ovicut::Mat3::Identity()).norm() > 1e-4 || pose->R.determinant() <= 0))
         std::abort();
       return 0;
     }

@@ -137,12 +137,12 @@ INSTANTIATE_TEST_SUITE_P(
         // stroke timeout 1.5 s from the pulse start
         FaultCase{VtFault::ClampStuck, false, ClampFault::StrokeTimeout, false, ms(1500), ms(1500) + 2 * kCycle},
         FaultCase{VtFault::LimitSwitchStuck, false, ClampFault::StrokeTimeout, false, ms(1500), ms(1500) + 2 * kCycle},
-        // the closed switch drops with no command
-        FaultCase{VtFault::LimitSwitchStuck, true, ClampFault::SensorDisagree, false, 0, 3 * kCycle},
-        FaultCase{VtFault::BothSwitchesOn, false, ClampFault::SensorDisagree, false, 0, 3 * kCycle},
-        FaultCase{VtFault::BothSwitchesOn, true, ClampFault::SensorDisagree, false, 0, 3 * kCycle},
-        // switch at 0.5 s, then settle 1 s without pressure
-        FaultCase{VtFault::PressureLoss, false, ClampFault::PressureLow, false, ms(1500), ms(1500) + 6 * kCycle},
+        // the closed switch drops with no command: seen after the 20 ms input debounce
+        FaultCase{VtFault::LimitSwitchStuck, true, ClampFault::SensorDisagree, false, ms(20), ms(20) + 3 * kCycle},
+        FaultCase{VtFault::BothSwitchesOn, false, ClampFault::SensorDisagree, false, 0, ms(20) + 3 * kCycle},
+        FaultCase{VtFault::BothSwitchesOn, true, ClampFault::SensorDisagree, false, ms(20), ms(20) + 3 * kCycle},
+        // switch at 0.5 s (+ 20 ms debounce), then settle 1 s without pressure
+        FaultCase{VtFault::PressureLoss, false, ClampFault::PressureLow, false, ms(1520), ms(1520) + 6 * kCycle},
         // 580 -> 400 kPa at 2000 kPa/s: 90 ms
         FaultCase{VtFault::PressureLoss, true, ClampFault::PressureLow, false, ms(80), ms(110)},
         // supply 600 -> 450 kPa in 50 ms
@@ -256,10 +256,74 @@ TEST(ClampBankUnit, SwitchChangingWithNoCommandIsSensorDisagree) {
   ASSERT_EQ(b.state(1), ClampState::Open);
   in.clamp_open[1] = false;  // the open switch drops, nobody asked
   b.step(ms_to_ns(4), in, out);
+  EXPECT_EQ(b.state(1), ClampState::Open) << "not before the 20 ms input debounce";
+  b.step(ms_to_ns(20), in, out);
+  EXPECT_EQ(b.state(1), ClampState::Open);
+  b.step(ms_to_ns(24), in, out);
   EXPECT_EQ(b.state(1), ClampState::Fault);
   EXPECT_EQ(b.fault(1), ClampFault::SensorDisagree);
   EXPECT_STREQ(drivers::alarm_code(b.fault(1)), "CLAMP_SENSOR_DISAGREE");
   EXPECT_EQ(b.state(0), ClampState::Open);
+}
+
+// interfaces.md: 20 ms input debounce for every digital input. A limit
+// switch that bounces for less than that (one 4 ms sample, or 16 ms) raises
+// nothing; one that stays changed for the debounce time is a SensorDisagree.
+TEST(ClampBankUnit, LimitSwitchBounceShorterThanTheDebounceIsIgnored) {
+  config::ValveTerminalConfig cfg;
+  drivers::ClampBank b(cfg, 20);
+  drivers::VtOutputs out;
+  auto in = healthy_open(0);
+  hal::Nanos t = 0;
+  for (; t <= ms_to_ns(40); t += ms_to_ns(4)) b.step(t, in, out);
+  ASSERT_TRUE(b.all_open());
+  const auto bounce = [&](int samples, bool closed_switch) {
+    auto bad = in;
+    if (closed_switch) {
+      bad.clamp_closed[0] = true;  // both switches on for a moment
+    } else {
+      bad.clamp_open[0] = false;  // the open switch drops for a moment
+    }
+    for (int k = 0; k < samples; ++k, t += ms_to_ns(4)) b.step(t, bad, out);
+    for (int k = 0; k < 10; ++k, t += ms_to_ns(4)) b.step(t, in, out);
+  };
+  bounce(1, false);  // a single sample
+  bounce(1, true);
+  bounce(4, false);  // 16 ms: shorter than the debounce
+  bounce(4, true);
+  EXPECT_TRUE(b.all_open());
+  EXPECT_FALSE(b.any_fault()) << drivers::to_string(b.fault(0));
+  EXPECT_TRUE(b.switch_open(0));
+  EXPECT_FALSE(b.switch_closed(0));
+  // Longer than the debounce: 6 samples = 24 ms (the fifth, at 20 ms after the change, is where it trips).
+  auto bad = in;
+  bad.clamp_open[0] = false;
+  const hal::Nanos t0 = t;
+  for (int k = 0; k < 6; ++k, t += ms_to_ns(4)) b.step(t, bad, out);
+  EXPECT_EQ(b.fault(0), ClampFault::SensorDisagree);
+  EXPECT_EQ(b.fault_time(0) - t0, ms_to_ns(20));
+  EXPECT_EQ(b.state(1), ClampState::Open);
+}
+
+TEST(ClampBankUnit, ClosedSwitchIsTakenOnlyAfterTheDebounce) {
+  config::ValveTerminalConfig cfg;
+  drivers::ClampBank b(cfg, 20);
+  drivers::VtOutputs out;
+  auto in = healthy_open(0);
+  b.step(0, in, out);
+  b.command_close();
+  b.step(ms_to_ns(4), in, out);
+  ASSERT_EQ(b.state(0), ClampState::Closing);
+  in.clamp_open[0] = in.clamp_open[1] = false;
+  in.clamp_closed[0] = in.clamp_closed[1] = true;
+  in.clamp_kpa[0] = in.clamp_kpa[1] = 500;
+  b.step(ms_to_ns(500), in, out);
+  EXPECT_EQ(b.state(0), ClampState::Closing) << "a closed switch seen once is not yet a stroke";
+  b.step(ms_to_ns(516), in, out);
+  EXPECT_EQ(b.state(0), ClampState::Closing);
+  b.step(ms_to_ns(520), in, out);
+  EXPECT_TRUE(b.all_closed());
+  EXPECT_FALSE(b.any_fault());
 }
 
 TEST(ClampBankUnit, InvalidInputsAtStartStayUnknownButLoseAMovingClamp) {

@@ -54,6 +54,35 @@ TEST(SafetyInputs, AGlitchShorterThanTheDebounceBlocksMotionButRaisesNoTrip) {
   EXPECT_FALSE(s.estop_tripped());
 }
 
+// interfaces.md: every digital input is debounced (20 ms), carcass present too.
+TEST(SafetyInputs, CarcassPresentIsDebounced) {
+  drivers::SafetyInputs s(config::SafetyConfig{});
+  auto in = healthy(0);
+  in.carcass_present = true;
+  s.step(0, in);
+  EXPECT_TRUE(s.carcass_present()) << "the first valid sample is taken as it is";
+  hal::Nanos t = ms_to_ns(4);
+  auto gone = in;
+  gone.carcass_present = false;
+  for (int k = 0; k < 4; ++k, t += ms_to_ns(4)) {  // 16 ms: shorter than the debounce
+    s.step(t, gone);
+    EXPECT_TRUE(s.carcass_present()) << k;
+  }
+  s.step(t, in);
+  t += ms_to_ns(4);
+  EXPECT_TRUE(s.carcass_present());
+  const hal::Nanos t0 = t;
+  for (; t < t0 + ms_to_ns(20); t += ms_to_ns(4)) {
+    s.step(t, gone);
+    EXPECT_TRUE(s.carcass_present());
+  }
+  s.step(t0 + ms_to_ns(20), gone);
+  EXPECT_FALSE(s.carcass_present()) << "absent for the debounce time";
+  drivers::VtInputs invalid;
+  s.step(t0 + ms_to_ns(24), invalid);
+  EXPECT_FALSE(s.carcass_present());
+}
+
 TEST(SafetyInputs, ASustainedTripIsDeclaredAfterTheDebounce) {
   config::SafetyConfig cfg;
   cfg.debounce_ms = 30;

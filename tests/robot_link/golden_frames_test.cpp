@@ -100,7 +100,10 @@ TEST(GoldenFrames, Status) {
   // fault 0; last seq 0x2A; target 3; progress 400 = 0x0190 (uint16 LE)
   using namespace status_bit;
   const Bytes b{0x80, 0x4D, 0x00, 0x2A, 0x03, 0x90, 0x01, 0x90};
-  expect_golden(kNode1, StatusFrame{0x80, static_cast<std::uint8_t>(kReady | kInPosition | kInSafeZone | kPathLoaded), 0, 0x2A, 3, 400}, 0x121, b);
+  expect_golden(
+      kNode1,
+      StatusFrame{0x80, static_cast<std::uint8_t>(kReady | kInPosition | kInSafeZone | kPathLoaded), 0, 0x2A, 3, 400},
+      0x121, b);
   StatusFrame d{};
   ASSERT_EQ(decode(frame(0x121, b), kNode1, d), DecodeResult::Ok);
   EXPECT_EQ(d.bits, 0x4D);

@@ -12,7 +12,7 @@ Cell::Cell(const config::CellConfig& cfg, drivers::ValveTerminal& vt, hal::CanBu
       scanner_(scanner),
       planner_(planner),
       obs_(observer),
-      clamps_(cfg.valve_terminal),
+      clamps_(cfg.valve_terminal, cfg.safety.debounce_ms),
       safety_(cfg.safety),
       scan_link_(cfg.scan_link, scan_bus, *this, 4),
       cut_link_(cfg.cut_link, cut_bus, *this, static_cast<std::size_t>(cfg.capacity.max_waypoints_per_cut) + 64),
@@ -79,7 +79,7 @@ void Cell::read_inputs(hal::Nanos now) {
   i.terminal_ok = !safety_.terminal_lost();
   i.estop_ok = !safety_.terminal_lost() && safety_.estop() == drivers::SignalState::Healthy && vt_in_.estop_ok;
   i.guard_ok = !safety_.terminal_lost() && safety_.guard() == drivers::SignalState::Healthy && vt_in_.guard_ok;
-  i.carcass_present = vt_in_.valid && vt_in_.carcass_present;
+  i.carcass_present = safety_.carcass_present();  // debounced
   i.clamps_closed = clamps_.all_closed();
   i.clamps_open = clamps_.all_open();
   i.clamp_pressure_ok = clamps_.pressure_ok();
@@ -87,7 +87,7 @@ void Cell::read_inputs(hal::Nanos now) {
   i.clamp_switches_ok = true;
   for (int k = 0; k < drivers::ClampBank::kClamps; ++k) {
     if (clamps_.fault(k) == drivers::ClampFault::SensorDisagree) i.clamp_switches_ok = false;
-    if (vt_in_.valid && vt_in_.clamp_closed[k] && vt_in_.clamp_open[k]) i.clamp_switches_ok = false;
+    if (vt_in_.valid && clamps_.switch_closed(k) && clamps_.switch_open(k)) i.clamp_switches_ok = false;
   }
   i.clamped = in_carcass_ && (phase_ >= Phase::ScanMove && phase_ <= Phase::Sterilise);
   i.scan_link_ok = !scan_link_.heartbeat_lost() && ss.valid;

@@ -336,8 +336,7 @@ bool parse_ply(std::span<const char> bytes, const std::string& name, std::size_t
         const double dx = load(rec + off[0], tx), dy = load(rec + off[1], ty), dz = load(rec + off[2], tz);
         if (!finite3(dx, dy, dz)) {
           out.clear();
-          return err = at_byte(name, pos + r * stride,
-                               "NaN or infinite coordinate in vertex " + std::to_string(r)),
+          return err = at_byte(name, pos + r * stride, "NaN or infinite coordinate in vertex " + std::to_string(r)),
                  false;
         }
         x = static_cast<float>(dx), y = static_cast<float>(dy), z = static_cast<float>(dz);
