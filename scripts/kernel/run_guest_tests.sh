@@ -26,7 +26,8 @@
 # binary), and those of fetch_kernel.sh (OVICUT_KERNEL_DEB, ..._NO_UPDATE).
 # Exit: 0 every test ran and returned 0; 1 a test failed, was skipped, timed
 # out or never ran, or the guest did not come up; 2 usage; 77 qemu, busybox,
-# cpio or the kernel package is not available here (ctest: skipped).
+# cpio or the kernel package is not available here (ctest: skipped); with
+# the CI environment variable set that is 1 (failed) instead.
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -35,7 +36,18 @@ readonly MODULES=(can-dev can can-raw vcan)  # no modules.dep: insmod in this or
 
 say() { printf 'kernel-tests: %s\n' "$*"; }
 die() { say "ERROR: $*"; exit 1; }
-skip() { say "SKIPPED: $*"; exit "$SKIP"; }
+# In CI (the CI environment variable set, not "0" or "false") nothing may
+# skip: qemu, busybox and the kernel are all to be had there (setup.sh,
+# fetch_kernel.sh), so a missing one is a broken CI, not an absent feature.
+in_ci() { [[ -n ${CI:-} && ${CI:-} != 0 && ${CI:-} != false ]]; }
+skip() {
+  if in_ci; then
+    say "FAIL: would skip, but CI is set (CI=$CI) and kernel tests may not skip there: $*"
+    exit 1
+  fi
+  say "SKIPPED: $*"
+  exit "$SKIP"
+}
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 2; }
 
 work=$PWD/kernel-guest

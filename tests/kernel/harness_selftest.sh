@@ -80,18 +80,25 @@ chmod +x "$w/bin/fake-qemu" "$w/prog_a" "$w/prog_b"
 q=$w/bin/fake-qemu
 a=(--work "$w/guest" --boot-timeout 5 "$w/prog_a" "$w/prog_b")
 
-expect 77 "no qemu: skipped" -- env OVICUT_KERNEL_QEMU=/nonexistent/qemu bash "$run" "${a[@]}"
+expect 77 "no qemu: skipped" -- env -u CI OVICUT_KERNEL_QEMU=/nonexistent/qemu bash "$run" "${a[@]}"
 expect_output "qemu-system-x86_64 is not installed"
+# In CI a skip is a failure; CI=false is not CI.
+expect 1 "no qemu with CI set: failed" -- env CI=true OVICUT_KERNEL_QEMU=/nonexistent/qemu bash "$run" "${a[@]}"
+expect_output "but CI is set"
+expect 77 "no qemu with CI=false: skipped" -- env CI=false OVICUT_KERNEL_QEMU=/nonexistent/qemu bash "$run" "${a[@]}"
 # No kernel package: apt that knows nothing, an empty cache.
 printf '#!/bin/sh\nexit 0\n' >"$w/bin/apt-cache"
 printf '#!/bin/sh\nexit 100\n' >"$w/bin/apt-get"
 chmod +x "$w/bin/apt-cache" "$w/bin/apt-get"
-expect 77 "no kernel package: skipped" -- env -u OVICUT_KERNEL_DEB PATH="$w/bin:$PATH" \
+expect 77 "no kernel package: skipped" -- env -u OVICUT_KERNEL_DEB -u CI PATH="$w/bin:$PATH" \
   OVICUT_KERNEL_QEMU="$q" FAKE_GUEST=pass bash "$run" --cache "$w/empty-cache" "${a[@]}"
 expect_output "no Debian kernel package"
+expect 1 "no kernel package with CI set: failed" -- env -u OVICUT_KERNEL_DEB CI=1 PATH="$w/bin:$PATH" \
+  OVICUT_KERNEL_QEMU="$q" FAKE_GUEST=pass bash "$run" --cache "$w/empty-cache" "${a[@]}"
+expect_output "but CI is set"
 # apt names a kernel but the download fails (no mirror): skipped too.
 printf '#!/bin/sh\necho "linux-image-amd64"\necho "  Depends: linux-image-9.9-fake"\n' >"$w/bin/apt-cache"
-expect 77 "kernel download fails: skipped" -- env -u OVICUT_KERNEL_DEB PATH="$w/bin:$PATH" \
+expect 77 "kernel download fails: skipped" -- env -u OVICUT_KERNEL_DEB -u CI PATH="$w/bin:$PATH" \
   OVICUT_KERNEL_QEMU="$q" FAKE_GUEST=pass bash "$run" --cache "$w/empty-cache" "${a[@]}"
 expect_output "apt-get download linux-image-9.9-fake failed"
 # Offline with a kernel cached earlier: that one is used.
