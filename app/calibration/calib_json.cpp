@@ -11,9 +11,9 @@
 
 #include <Eigen/SVD>
 
-#include "app/scanning/scan_file.hpp"
 #include "app/support/atomic_file.hpp"
 #include "app/support/json_syntax.hpp"
+#include "app/support/read_file.hpp"
 
 namespace ovicut::app {
 namespace {

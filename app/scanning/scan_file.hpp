@@ -46,9 +46,4 @@ class ScanReader {
   std::size_t max_points_ = 0;
 };
 
-// Reads a whole file into buf (resized to the file's size). Error text names the file.
-Expected<std::size_t, FileError> read_file_bytes(const std::string& path, std::vector<char>& buf);
-Expected<std::size_t, FileError> read_file_bytes(const std::string& path,
-                                                 std::vector<char, cloud::HugePageAllocator<char>>& buf);
-
 }  // namespace ovicut::app

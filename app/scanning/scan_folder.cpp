@@ -11,6 +11,8 @@
 #include "algo/cloud/merge.hpp"
 #include "algo/cloud/rigid.hpp"
 
+#include "app/support/read_file.hpp"
+
 namespace ovicut::app {
 namespace {
 

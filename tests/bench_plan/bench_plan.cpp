@@ -37,6 +37,7 @@
 #include "app/calibration/calib_json.hpp"
 #include "app/planning/plan_params_from_config.hpp"
 #include "app/scanning/scan_folder.hpp"
+#include "app/support/read_file.hpp"
 #include "config/loader.hpp"
 #ifdef OVICUT_BENCH_HAVE_PCL
 #include "pcl_pipeline.hpp"
