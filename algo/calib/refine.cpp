@@ -9,8 +9,6 @@
 namespace ovicut::calib {
 namespace {
 
-constexpr double kChi2Dof6Median = 5.3481;
-
 struct Normal {
   Mat18 H;
   Vec18 g;
@@ -55,86 +53,20 @@ void accumulate(SampleSpan s, const Mask& use, const Estimate& e, const Factors&
   out.H.triangularView<Eigen::StrictlyUpper>() = out.H.transpose();
 }
 
-double cost_at(SampleSpan s, const Mask& use, const Estimate& e, const Factors& L, double c2) {
-  double cost = 0;
+}  // namespace
+
+double prior_variance_factor(SampleSpan s, const Mask& use, const Estimate& e, const NoiseModel& prior) {
+  double sum = 0;
+  std::size_t m = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (!use[i]) continue;
     Vec6 r = sample_residual(s[i], e);
-    L[i].triangularView<Eigen::Lower>().solveInPlace(r);
-    const double chi2 = r.squaredNorm();
-    cost += c2 > 0 ? c2 * std::log1p(chi2 / c2) : chi2;
+    if (!whiten(sample_covariance(s[i], e, prior), r, nullptr)) return NAN;
+    sum += r.squaredNorm();
+    ++m;
   }
-  return cost;
-}
-
-}  // namespace
-
-bool all_chi2(SampleSpan s, const Estimate& e, const NoiseModel& nm, Chi2& chi2) {
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    Vec6 r = sample_residual(s[i], e);
-    if (!whiten(sample_covariance(s[i], e, nm), r, nullptr)) return false;
-    chi2[i] = r.squaredNorm();
-  }
-  return true;
-}
-
-double robust_scale(SampleSpan s, const Mask& use, const Chi2& chi2) {
-  Chi2 tmp;
-  std::size_t m = 0;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    if (use[i]) tmp[m++] = chi2[i];
-  if (m == 0) return 1.0;
-  auto mid = tmp.begin() + static_cast<std::ptrdiff_t>(m / 2);
-  std::nth_element(tmp.begin(), mid, tmp.begin() + static_cast<std::ptrdiff_t>(m));
-  return std::max(1.0, *mid / kChi2Dof6Median);
-}
-
-LmReport refine_lm(SampleSpan s, const Mask& use, const NoiseModel& nm, double c2, int max_iter, Estimate& e) {
-  LmReport rep;
-  Normal N;
-  Factors L;
-  if (!factorise(s, use, e, nm, L)) return {0, false, false};
-  accumulate(s, use, e, L, c2, N);
-  double lambda = 1e-4;
-  for (int it = 0; it < max_iter; ++it) {
-    rep.iterations = it + 1;
-    Mat18 A = N.H;
-    A.diagonal() += lambda * (N.H.diagonal().array() + 1e-12).matrix();
-    Eigen::LDLT<Mat18> ldlt(A);
-    const Vec18 d = -ldlt.solve(N.g);
-    if (ldlt.info() != Eigen::Success || !d.allFinite()) {
-      lambda *= 10;
-      if (lambda > 1e12) break;
-      continue;
-    }
-    const Estimate cand = apply_step(e, d);
-    const double c = cost_at(s, use, cand, L, c2);
-    // Converged: a step far below any meaningful precision (GN converges
-    // quadratically, so the error after it is of its square), or a gain in
-    // chi^2 that is statistically nothing.
-    const bool tiny = d.head<9>().cwiseAbs().maxCoeff() < 1e-10 && d.tail<9>().cwiseAbs().maxCoeff() < 1e-7;
-    if (c <= N.cost) {
-      const double gain = N.cost - c;
-      e = cand;
-      lambda = std::max(lambda * 0.1, 1e-9);
-      if (tiny || gain <= 1e-9 * N.cost) {
-        rep.converged = true;
-        break;
-      }
-      accumulate(s, use, e, L, c2, N);
-    } else {
-      if (tiny) {
-        rep.converged = true;
-        break;
-      }
-      lambda *= 10;
-      if (lambda > 1e12) {
-        rep.converged = true;  // no descent direction left: a minimum to machine precision
-        break;
-      }
-    }
-  }
-  return rep;
+  const double dof = 6.0 * static_cast<double>(m) - 18.0;
+  return dof > 0 ? sum / dof : 0.0;
 }
 
 Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const NoiseModel& nm, CalibResult& r) {
@@ -181,6 +113,10 @@ Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const No
   r.rms_trans_mm = std::sqrt(st / static_cast<double>(nin));
   const double dof = 6.0 * static_cast<double>(nin) - 18.0;
   r.variance_factor = dof > 0 ? chi2_sum / dof : 0.0;
+  r.noise = NoiseLevels{};
+  r.noise.rot_deg = rad2deg(nm.rot_rad);
+  r.noise.trans_mm = nm.trans_mm;
+  r.noise.prior_variance_factor = r.variance_factor;
   Eigen::LDLT<Mat18> ldlt(N.H);
   const Mat18 cov = ldlt.solve(Mat18::Identity()) * r.variance_factor;
   if (ldlt.info() != Eigen::Success || !cov.allFinite())

@@ -40,7 +40,7 @@ void sample_residual_jacobian(const Sample& s, const Estimate& e, Vec6& r, Jac6x
   J.block<3, 3>(3, 15) = RYC;
 }
 
-Mat6 sample_covariance(const Sample& s, const Estimate& e, const NoiseModel& n) {
+Mat6 sample_rotation_covariance(const Sample& s, const Estimate& e) {
   const Mat3 RAX = s.A.R * e.X.R;
   const Mat3 RXB = e.X.R * s.B.R;
   const Mat3 RP = RAX * s.B.R;
@@ -49,22 +49,23 @@ Mat6 sample_covariance(const Sample& s, const Estimate& e, const NoiseModel& n) 
   const Mat3 E = RP.transpose() * RQ;
   const Mat3 K = jr_inv(so3_log(E));
   const Vec3 uA = e.X.R * s.B.t + e.X.t;
-  // Noise map G (6 x 18): columns w_A, v_A, w_B, v_B, w_C, v_C.
-  Eigen::Matrix<double, 6, 18> G = Eigen::Matrix<double, 6, 18>::Zero();
+  // Noise map G restricted to the rotation noise (6 x 9): columns w_A, w_B, w_C.
+  Eigen::Matrix<double, 6, 9> G = Eigen::Matrix<double, 6, 9>::Zero();
   const Mat3 KEt = K * E.transpose();
   G.block<3, 3>(0, 0) = -KEt * RXB.transpose();
-  G.block<3, 3>(0, 6) = -KEt;
-  G.block<3, 3>(0, 12) = K * e.Z.R.transpose();
+  G.block<3, 3>(0, 3) = -KEt;
+  G.block<3, 3>(0, 6) = K * e.Z.R.transpose();
   G.block<3, 3>(3, 0) = s.A.R * skew(uA);
-  G.block<3, 3>(3, 3) = -Mat3::Identity();
-  G.block<3, 3>(3, 9) = -RAX;
-  G.block<3, 3>(3, 12) = -RYC * skew(e.Z.t);
-  G.block<3, 3>(3, 15) = e.Y.R;
-  const double vr = n.rot_rad * n.rot_rad;
-  const double vt = n.trans_mm * n.trans_mm;
-  Eigen::Matrix<double, 6, 18> GD = G;
-  for (int k = 0; k < 6; ++k) GD.block<6, 3>(0, 3 * k) *= (k % 2 == 0) ? vr : vt;
-  return GD * G.transpose();
+  G.block<3, 3>(3, 6) = -RYC * skew(e.Z.t);
+  return G * G.transpose();
+}
+
+Mat6 sample_covariance(const Sample& s, const Estimate& e, const NoiseModel& n) {
+  // The translation noise of A, B and C reaches d through -I, -R_A R_X and
+  // R_Y, all orthogonal: 3 s_t^2 I on d, nothing on theta.
+  Mat6 cov = sample_rotation_covariance(s, e) * (n.rot_rad * n.rot_rad);
+  cov.diagonal().tail<3>().array() += 3.0 * n.trans_mm * n.trans_mm;
+  return cov;
 }
 
 Estimate apply_step(const Estimate& e, const Vec18& d) {

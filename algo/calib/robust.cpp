@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "algo/calib/closed_form.hpp"
+#include "algo/calib/noise_estimate.hpp"
 #include "algo/calib/refine.hpp"
 
 namespace ovicut::calib {
@@ -23,59 +24,36 @@ CalibOutcome solve_robust(SampleSpan s, const RobustOptions& opt) {
   res.method = Method::Robust;
   res.est = *start;
 
+  JointOptions jo;
+  jo.prior = opt.noise;
+  jo.estimate_noise = opt.estimate_noise;
+  jo.reject_outliers = opt.reject_outliers;
+  jo.outlier_chi2 = opt.outlier_chi2;
+  jo.huber_chi2 = opt.huber_chi2;
+  jo.max_iterations = opt.max_iterations;
   Mask use{};
-  for (std::size_t i = 0; i < n; ++i) use[i] = true;
-  Chi2 chi2{};
-  int iters = 0;
-  bool converged = false;
-  const NoiseModel& nm = opt.noise;
-
-  if (opt.reject_outliers) {
-    // Robust passes: the loss scale comes from the current estimate; when
-    // outliers spoilt the start, the scale shrinks after the first pass and
-    // a second pass with the sharper loss follows.
-    double prev_s2 = INFINITY;
-    for (int pass = 0; pass < 3; ++pass) {
-      if (!all_chi2(s, res.est, nm, chi2))
-        return unexpected(make_error(CalibErrorCode::NumericalFailure, "covariance not positive definite"));
-      const double s2 = robust_scale(s, use, chi2);
-      if (s2 > 0.5 * prev_s2) break;
-      prev_s2 = s2;
-      const LmReport lm = refine_lm(s, use, nm, opt.cauchy_c2 * s2, opt.max_iterations, res.est);
-      iters += lm.iterations;
-      if (!lm.ok) return unexpected(make_error(CalibErrorCode::NumericalFailure, "refinement failed"));
-    }
-  }
-  Mask all{};
-  for (std::size_t i = 0; i < n; ++i) all[i] = true;
-  for (int round = 0; round < 4; ++round) {
-    if (opt.reject_outliers) {
-      if (!all_chi2(s, res.est, nm, chi2))
-        return unexpected(make_error(CalibErrorCode::NumericalFailure, "covariance not positive definite"));
-      const double s2 = robust_scale(s, round == 0 ? all : use, chi2);
-      Mask next{};
-      std::size_t nin = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        next[i] = chi2[i] <= opt.outlier_chi2 * s2;
-        nin += next[i] ? 1 : 0;
-      }
-      if (nin < kMinInliers)
-        return unexpected(make_error(CalibErrorCode::TooFewSamples,
-                                     "only %zu of %zu samples are consistent (at least %zu needed)", nin, n,
-                                     kMinInliers));
-      if (round > 0 && next == use) break;
-      use = next;
-    }
-    const LmReport lm = refine_lm(s, use, nm, 0.0, opt.max_iterations, res.est);
-    iters += lm.iterations;
-    converged = lm.converged;
-    if (!lm.ok) return unexpected(make_error(CalibErrorCode::NumericalFailure, "refinement failed"));
-    if (!opt.reject_outliers) break;
-  }
-  res.iterations = iters;
-  res.converged = converged;
-  auto fin = finish_result(s, use, nm, res);
+  const JointReport jr = refine_joint(s, jo, res.est, use);
+  if (!jr.ok) return unexpected(make_error(CalibErrorCode::NumericalFailure, "covariance not positive definite"));
+  if (jr.inliers < kMinInliers)
+    return unexpected(make_error(CalibErrorCode::TooFewSamples,
+                                 "only %zu of %zu samples are consistent (at least %zu needed)", jr.inliers, n,
+                                 kMinInliers));
+  res.iterations = jr.iterations;
+  res.converged = jr.converged;
+  auto fin = finish_result(s, use, jr.noise, res);
   if (!fin) return unexpected(fin.error());
+  NoiseLevels& nl = res.noise;
+  nl.estimated = opt.estimate_noise;
+  nl.rot_deg = rad2deg(jr.noise.rot_rad);
+  nl.trans_mm = jr.noise.trans_mm;
+  // A variance estimated with redundancy r has a relative standard deviation
+  // of sqrt(2 / r), its square root half of that.
+  nl.redundancy_rot = jr.redundancy_rot;
+  nl.redundancy_trans = jr.redundancy_trans;
+  nl.rot_deg_std = jr.redundancy_rot > 0 ? nl.rot_deg / std::sqrt(2.0 * jr.redundancy_rot) : 0.0;
+  nl.trans_mm_std = jr.redundancy_trans > 0 ? nl.trans_mm / std::sqrt(2.0 * jr.redundancy_trans) : 0.0;
+  nl.iterations = jr.iterations;
+  nl.prior_variance_factor = prior_variance_factor(s, use, res.est, opt.noise);
   return res;
 }
 

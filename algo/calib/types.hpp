@@ -69,6 +69,22 @@ struct PoseStd {
   Vec3 trans_mm = Vec3::Zero();
 };
 
+// The noise levels of the measured poses estimated from the data with X, Y,
+// Z (variance-component estimation, noise_estimate.hpp): per-pose standard
+// deviations as NoiseModel defines them, each with its own standard
+// deviation (from its redundancy share, sigma / sqrt(2 r_k)). `estimated`
+// false: the prior was used as given (method paper, or the option off).
+struct NoiseLevels {
+  bool estimated = false;
+  double rot_deg = 0, trans_mm = 0;
+  double rot_deg_std = 0, trans_mm_std = 0;
+  double redundancy_rot = 0, redundancy_trans = 0;  // r_k, summing to 6 n_inliers - 18
+  int iterations = 0;                               // joint iterations until X, Y, Z and the noise settled
+  // Sum of chi^2 under the prior noise over the inliers / (6 n - 18): 1 when
+  // the prior is right; its 95 % band is 1 +- 1.96 sqrt(2 / dof).
+  double prior_variance_factor = 0;
+};
+
 struct CalibResult {
   Method method = Method::Robust;
   Estimate est;
@@ -79,6 +95,7 @@ struct CalibResult {
   double rms_trans_mm = 0;
   PoseStd std_X, std_Y, std_Z;
   double variance_factor = 0;  // sum chi2 / (6 n_inliers - 18): 1 when the noise model is right
+  NoiseLevels noise;           // the noise model the weights, chi2 and standard deviations use
   // iteration info: LM iterations (robust) or SVRG epochs (paper)
   bool converged = false;
   int iterations = 0;

@@ -3,14 +3,15 @@
 # solver tests do not depend on the rest of the simulator library.
 set(calib_sim_sources ${PROJECT_SOURCE_DIR}/sim/calib/calib_samples.cpp ${PROJECT_SOURCE_DIR}/sim/calib/sample_file_writer.cpp)
 ovicut_test(calib_solver_test
-  SOURCES residual_model_test.cpp robust_test.cpp paper_test.cpp sim_test.cpp alloc_test.cpp ${calib_sim_sources}
+  SOURCES residual_model_test.cpp robust_test.cpp paper_test.cpp sim_test.cpp alloc_test.cpp ml_parity_test.cpp
+    ml_reference.cpp ${calib_sim_sources}
   LINKS ovicut_algo ovicut_test_support
   LABELS unit)
 target_compile_definitions(calib_solver_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/files_test.cpp)
 ovicut_test(calib_files_test
-  SOURCES files_test.cpp cli_test.cpp real_data_test.cpp
+  SOURCES files_test.cpp cli_test.cpp real_data_test.cpp cross_validation_test.cpp plain_lsq.cpp
   LINKS ovicut_cli ovicut_app ovicut_sim
   LABELS unit)
 endif()

@@ -93,6 +93,7 @@ CalibFile calib_file_from_result(const calib::CalibResult& r) {
   c.converged = r.converged;
   c.iterations = r.iterations;
   if (r.method == calib::Method::Paper) c.gradient_norm = r.gradient_norm;
+  if (r.noise.estimated) c.noise_estimate = r.noise;
   for (const auto& s : r.residuals) c.residuals.push_back({s.rot_deg, s.trans_mm, s.outlier});
   return c;
 }
@@ -147,6 +148,11 @@ std::string calib_json_text(const CalibFile& c) {
   j["variance_factor"] = c.variance_factor;
   j["noise_rot_deg"] = c.noise_rot_deg;
   j["noise_mm"] = c.noise_mm;
+  if (const auto& n = c.noise_estimate)
+    j["noise_estimate"] = {{"rotation_deg", n->rot_deg},          {"rotation_deg_std", n->rot_deg_std},
+                           {"translation_mm", n->trans_mm},       {"translation_mm_std", n->trans_mm_std},
+                           {"redundancy_rotation", n->redundancy_rot}, {"redundancy_translation", n->redundancy_trans},
+                           {"prior_variance_factor", n->prior_variance_factor}};
   json res = json::array();
   for (const auto& r : c.residuals)
     res.push_back({{"rotation_deg", r.rot_deg}, {"translation_mm", r.mm}, {"outlier", r.outlier}});

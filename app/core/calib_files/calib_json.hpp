@@ -39,7 +39,10 @@ struct CalibFile {
   std::optional<int> iterations;
   std::optional<double> gradient_norm;
   double variance_factor = 0;
-  double noise_rot_deg = 0, noise_mm = 0;
+  double noise_rot_deg = 0, noise_mm = 0;  // the prior given to the solver
+  // robust: the noise estimated from the data, with its standard deviations
+  // (written as "noise_estimate"; not read back: informative).
+  std::optional<calib::NoiseLevels> noise_estimate;
   struct Residual {
     double rot_deg = 0, mm = 0;
     bool outlier = false;

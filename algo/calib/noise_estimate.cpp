@@ -1,0 +1,189 @@
+#include "algo/calib/noise_estimate.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "algo/calib/residual_model.hpp"
+
+namespace ovicut::calib {
+namespace {
+
+constexpr double kChi2Dof6Median = 5.3481;
+
+// Cholesky factors of every sample's covariance at the iteration's start
+// estimate and noise: frozen for the iteration's step, so the step's cost
+// comparison is between two points of one fixed weighted problem.
+// 147 kB of solver stack, no heap.
+using Factors = std::array<Mat6, kMaxSamples>;
+
+// Huber loss on the whitened residual's norm sqrt(chi^2), written in chi^2:
+// quadratic up to the corner k2, linear in sqrt(chi^2) beyond.
+double huber(double chi2, double k2) { return chi2 <= k2 ? chi2 : 2.0 * std::sqrt(k2 * chi2) - k2; }
+double huber_weight(double chi2, double k2) { return chi2 <= k2 ? 1.0 : std::sqrt(k2 / chi2); }
+
+double median_of(const Chi2& v, std::size_t n) {
+  Chi2 tmp = v;
+  auto mid = tmp.begin() + static_cast<std::ptrdiff_t>(n / 2);
+  std::nth_element(tmp.begin(), mid, tmp.begin() + static_cast<std::ptrdiff_t>(n));
+  return *mid;
+}
+
+double cost_at(SampleSpan s, const Mask& use, const Estimate& e, const Factors& L, double k2) {
+  double cost = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!use[i]) continue;
+    Vec6 r = sample_residual(s[i], e);
+    L[i].triangularView<Eigen::Lower>().solveInPlace(r);
+    cost += huber(r.squaredNorm(), k2);
+  }
+  return cost;
+}
+
+}  // namespace
+
+JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask& use) {
+  const std::size_t n = s.size();
+  JointReport rep;
+  double vr = o.prior.rot_rad * o.prior.rot_rad;
+  double vt = o.prior.trans_mm * o.prior.trans_mm;
+  // Floors far below any real noise (10^-4 of the prior): noise-free data
+  // must not make a covariance singular.
+  const double vr_floor = vr * 1e-8, vt_floor = vt * 1e-8;
+  Factors L;
+  Chi2 chi2{};
+  Mask prev{};
+  double lambda = 1e-4;
+  for (int it = 0; it < o.max_iterations; ++it) {
+    rep.iterations = it + 1;
+    // 1. Factors and chi^2 of every sample (rejected ones too: they may return).
+    for (std::size_t i = 0; i < n; ++i) {
+      Mat6 cov = sample_rotation_covariance(s[i], e) * vr;
+      cov.diagonal().tail<3>().array() += 3.0 * vt;
+      Eigen::LLT<Mat6> llt(cov);
+      if (llt.info() != Eigen::Success) {
+        rep.ok = false;
+        return rep;
+      }
+      L[i] = llt.matrixL();
+      Vec6 r = sample_residual(s[i], e);
+      L[i].triangularView<Eigen::Lower>().solveInPlace(r);
+      chi2[i] = r.squaredNorm();
+    }
+    // 2. First iteration: the prior scaled so that the median sample has the
+    // median chi^2(6), whatever the prior's overall level (without noise
+    // estimation, never below the prior: the old floor).
+    if (it == 0) {
+      double s2 = median_of(chi2, n) / kChi2Dof6Median;
+      if (!o.estimate_noise) s2 = std::max(1.0, s2);
+      if (!(s2 > 1e-16)) s2 = 1e-16;
+      vr = std::max(vr * s2, vr_floor);
+      vt = std::max(vt * s2, vt_floor);
+      const double f = std::sqrt(s2);
+      for (std::size_t i = 0; i < n; ++i) {
+        L[i] *= f;
+        chi2[i] /= s2;
+      }
+    }
+    // 3. Inliers under the current noise estimate.
+    std::size_t m = 0;
+    if (it < o.mask_iterations || it == 0)
+      for (std::size_t i = 0; i < n; ++i) use[i] = !o.reject_outliers || chi2[i] <= o.outlier_chi2;
+    for (std::size_t i = 0; i < n; ++i) m += use[i] ? 1 : 0;
+    rep.inliers = m;
+    rep.noise = {std::sqrt(vr), std::sqrt(vt)};
+    if (m < kMinInliers) return rep;
+
+    // 4. Normal equations (Huber-weighted for the step, unweighted N for the
+    // variance components) and the variance-component sums.
+    Mat18 N = Mat18::Zero(), D = Mat18::Zero(), Mt = Mat18::Zero();
+    Vec18 g = Vec18::Zero();
+    double cost = 0, q_all = 0, q_t = 0, tr_t = 0;
+    Vec6 r;
+    Jac6x18 J;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!use[i]) continue;
+      sample_residual_jacobian(s[i], e, r, J);
+      const auto Li = L[i].triangularView<Eigen::Lower>();
+      Li.solveInPlace(r);
+      Li.solveInPlace(J);
+      const double c = r.squaredNorm();
+      const double w = huber_weight(c, o.huber_chi2);
+      cost += huber(c, o.huber_chi2);
+      N.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose(), 1.0);
+      if (w < 1.0) D.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose(), 1.0 - w);
+      g.noalias() += w * (J.transpose() * r);
+      q_all += c;
+      // Translation component C_t = 3 s_t^2 S S^T, S = [0; I]. With L^-1 S =
+      // [0; L22^-1] (L lower triangular): r^T P C_t P r = 3 s_t^2 |L22^-T r_w,t|^2,
+      // tr(P C_t) = 3 s_t^2 ||L22^-1||^2, J^T P C_t P J = 3 s_t^2 U U^T with
+      // U = J_w,t^T L22^-1 (J_w,t: the last three rows of the whitened J).
+      Mat3 L22inv = Mat3::Identity();
+      L[i].bottomRightCorner<3, 3>().triangularView<Eigen::Lower>().solveInPlace(L22inv);
+      q_t += 3.0 * vt * (L22inv.transpose() * r.tail<3>()).squaredNorm();
+      tr_t += 3.0 * vt * L22inv.squaredNorm();
+      const Eigen::Matrix<double, 18, 3> U = J.bottomRows<3>().transpose() * L22inv;
+      Mt.selfadjointView<Eigen::Lower>().rankUpdate(U, 3.0 * vt);
+    }
+    N.triangularView<Eigen::StrictlyUpper>() = N.transpose();
+    D.triangularView<Eigen::StrictlyUpper>() = D.transpose();
+    Mt.triangularView<Eigen::StrictlyUpper>() = Mt.transpose();
+    const Mat18 H = N - D;
+
+    // 5. One Levenberg-Marquardt step on X, Y, Z with these weights.
+    bool settled = false;
+    for (int tries = 0; tries < 12; ++tries) {
+      Mat18 A = H;
+      A.diagonal() += lambda * (H.diagonal().array() + 1e-12).matrix();
+      Eigen::LDLT<Mat18> ldlt(A);
+      const Vec18 d = -ldlt.solve(g);
+      if (ldlt.info() != Eigen::Success || !d.allFinite()) {
+        lambda *= 10;
+        continue;
+      }
+      const bool tiny = d.head<9>().cwiseAbs().maxCoeff() < 1e-10 && d.tail<9>().cwiseAbs().maxCoeff() < 1e-7;
+      const Estimate cand = apply_step(e, d);
+      const double c = cost_at(s, use, cand, L, o.huber_chi2);
+      if (c <= cost) {
+        settled = tiny || cost - c <= 1e-9 * cost;
+        e = cand;
+        lambda = std::max(lambda * 0.1, 1e-9);
+        break;
+      }
+      lambda *= 10;
+      if (tiny || lambda > 1e12) {
+        settled = true;  // no descent left: a minimum to machine precision
+        lambda = std::min(lambda, 1e6);
+        break;
+      }
+    }
+
+    // 6. Variance components (Foerstner), from the residuals at the step's start.
+    const Eigen::LDLT<Mat18> nl(N);
+    const Mat18 Ninv = nl.solve(Mat18::Identity());
+    const double red = 6.0 * static_cast<double>(m) - 18.0;
+    const double r_t = tr_t - Ninv.cwiseProduct(Mt).sum();
+    const double r_r = red - r_t;
+    rep.redundancy_rot = r_r;
+    rep.redundancy_trans = r_t;
+    double change = 0;
+    if (o.estimate_noise && nl.info() == Eigen::Success && Ninv.allFinite()) {
+      const double q_r = q_all - q_t;
+      const double vr_new = r_r > 0.5 ? std::max(vr * q_r / r_r, vr_floor) : vr;
+      const double vt_new = r_t > 0.5 ? std::max(vt * q_t / r_t, vt_floor) : vt;
+      change = std::max(std::abs(vr_new / vr - 1.0), std::abs(vt_new / vt - 1.0));
+      vr = vr_new;
+      vt = vt_new;
+    }
+    const bool mask_stable = it > 0 && prev == use;
+    prev = use;
+    if (settled && change < 2e-3 && mask_stable) {
+      rep.converged = true;
+      break;
+    }
+  }
+  rep.noise = {std::sqrt(vr), std::sqrt(vt)};
+  return rep;
+}
+
+}  // namespace ovicut::calib
