@@ -45,7 +45,7 @@ double neighbour_correlation(SampleSpan s, const CalibResult& r, const std::arra
 
 ModelCheck check_model(SampleSpan s, const CalibResult& r) {
   ModelCheck c;
-  const NoiseModel fitted{deg2rad(r.noise.rot_deg), r.noise.trans_mm};
+  const NoiseModel fitted{deg2rad(r.noise.rot_deg), r.noise.trans_mm, deg2rad(r.noise.orient_deg)};
   std::array<Vec6, kMaxSamples> w;
   std::size_t m = 0;
   for (std::size_t i = 0; i < s.size() && i < r.residuals.size(); ++i) {

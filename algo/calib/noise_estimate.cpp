@@ -47,6 +47,9 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
   JointReport rep;
   double vr = o.prior.rot_rad * o.prior.rot_rad;
   double vt = o.prior.trans_mm * o.prior.trans_mm;
+  // The orientation component starts as large as the rotation noise's share
+  // of the rotation residual would be (3 s_r^2): the data move it.
+  double vo = o.prior.orient_rad > 0 ? o.prior.orient_rad * o.prior.orient_rad : (o.estimate_noise ? 3.0 * vr : 0.0);
   // Floors far below any real noise (10^-4 of the prior): noise-free data
   // must not make a covariance singular.
   const double vr_floor = vr * 1e-8, vt_floor = vt * 1e-8;
@@ -60,6 +63,7 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
     for (std::size_t i = 0; i < n; ++i) {
       Mat6 cov = sample_rotation_covariance(s[i], e) * vr;
       cov.diagonal().tail<3>().array() += 3.0 * vt;
+      cov.diagonal().head<3>().array() += vo;
       Eigen::LLT<Mat6> llt(cov);
       if (llt.info() != Eigen::Success) {
         rep.ok = false;
@@ -79,6 +83,7 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
       if (!(s2 > 1e-16)) s2 = 1e-16;
       vr = std::max(vr * s2, vr_floor);
       vt = std::max(vt * s2, vt_floor);
+      vo *= s2;
       const double f = std::sqrt(s2);
       for (std::size_t i = 0; i < n; ++i) {
         L[i] *= f;
@@ -91,14 +96,15 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
       for (std::size_t i = 0; i < n; ++i) use[i] = !o.reject_outliers || chi2[i] <= o.outlier_chi2;
     for (std::size_t i = 0; i < n; ++i) m += use[i] ? 1 : 0;
     rep.inliers = m;
-    rep.noise = {std::sqrt(vr), std::sqrt(vt)};
+    rep.noise = {std::sqrt(vr), std::sqrt(vt), std::sqrt(vo)};
     if (m < kMinInliers) return rep;
 
     // 4. Normal equations (Huber-weighted for the step, unweighted N for the
     // variance components) and the variance-component sums.
     Mat18 N = Mat18::Zero(), D = Mat18::Zero(), Mt = Mat18::Zero();
     Vec18 g = Vec18::Zero();
-    double cost = 0, q_all = 0, q_t = 0, tr_t = 0;
+    Mat18 Mo = Mat18::Zero();
+    double cost = 0, q_all = 0, q_t = 0, tr_t = 0, q_o = 0, tr_o = 0;
     Vec6 r;
     Jac6x18 J;
     for (std::size_t i = 0; i < n; ++i) {
@@ -114,20 +120,26 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
       if (w < 1.0) D.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose(), 1.0 - w);
       g.noalias() += w * (J.transpose() * r);
       q_all += c;
-      // Translation component C_t = 3 s_t^2 S S^T, S = [0; I]. With L^-1 S =
-      // [0; L22^-1] (L lower triangular): r^T P C_t P r = 3 s_t^2 |L22^-T r_w,t|^2,
-      // tr(P C_t) = 3 s_t^2 ||L22^-1||^2, J^T P C_t P J = 3 s_t^2 U U^T with
-      // U = J_w,t^T L22^-1 (J_w,t: the last three rows of the whitened J).
-      Mat3 L22inv = Mat3::Identity();
-      L[i].bottomRightCorner<3, 3>().triangularView<Eigen::Lower>().solveInPlace(L22inv);
-      q_t += 3.0 * vt * (L22inv.transpose() * r.tail<3>()).squaredNorm();
-      tr_t += 3.0 * vt * L22inv.squaredNorm();
-      const Eigen::Matrix<double, 18, 3> U = J.bottomRows<3>().transpose() * L22inv;
-      Mt.selfadjointView<Eigen::Lower>().rankUpdate(U, 3.0 * vt);
+      // A component C_k = v_k S S^T (S selecting the translation or the
+      // orientation rows): with Y = L^-1 S, r^T P C_k P r = v_k |Y^T r_w|^2,
+      // tr(P C_k) = v_k ||Y||^2, J^T P C_k P J = v_k U U^T, U = J_w^T Y.
+      Mat6 Linv = Mat6::Identity();
+      Li.solveInPlace(Linv);
+      const auto Yt = Linv.rightCols<3>();
+      q_t += 3.0 * vt * (Yt.transpose() * r).squaredNorm();
+      tr_t += 3.0 * vt * Yt.squaredNorm();
+      Mt.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose() * Yt, 3.0 * vt);
+      if (vo > 0) {
+        const auto Yo = Linv.leftCols<3>();
+        q_o += vo * (Yo.transpose() * r).squaredNorm();
+        tr_o += vo * Yo.squaredNorm();
+        Mo.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose() * Yo, vo);
+      }
     }
     N.triangularView<Eigen::StrictlyUpper>() = N.transpose();
     D.triangularView<Eigen::StrictlyUpper>() = D.transpose();
     Mt.triangularView<Eigen::StrictlyUpper>() = Mt.transpose();
+    Mo.triangularView<Eigen::StrictlyUpper>() = Mo.transpose();
     const Mat18 H = N - D;
 
     // 5. One Levenberg-Marquardt step on X, Y, Z with these weights.
@@ -163,17 +175,27 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
     const Mat18 Ninv = nl.solve(Mat18::Identity());
     const double red = 6.0 * static_cast<double>(m) - 18.0;
     const double r_t = tr_t - Ninv.cwiseProduct(Mt).sum();
-    const double r_r = red - r_t;
+    const double r_o = tr_o - Ninv.cwiseProduct(Mo).sum();
+    const double r_r = red - r_t - r_o;
     rep.redundancy_rot = r_r;
     rep.redundancy_trans = r_t;
+    rep.redundancy_orient = r_o;
+    // Converged when no component that carries weight (a redundancy share
+    // of 1 % or more) changes by more than 0.2 %; a component heading for
+    // zero changes by large factors while it no longer matters.
     double change = 0;
     if (o.estimate_noise && nl.info() == Eigen::Success && Ninv.allFinite()) {
-      const double q_r = q_all - q_t;
-      const double vr_new = r_r > 0.5 ? std::max(vr * q_r / r_r, vr_floor) : vr;
-      const double vt_new = r_t > 0.5 ? std::max(vt * q_t / r_t, vt_floor) : vt;
-      change = std::max(std::abs(vr_new / vr - 1.0), std::abs(vt_new / vt - 1.0));
-      vr = vr_new;
-      vt = vt_new;
+      const double q_r = q_all - q_t - q_o;
+      const double share = 0.01 * red;
+      const auto update = [&](double v, double q, double rk, double floor) {
+        if (!(rk > 0.5)) return v;
+        const double nv = std::max(v * q / rk, floor);
+        if (rk > share) change = std::max(change, std::abs(nv / v - 1.0));
+        return nv;
+      };
+      vr = update(vr, q_r, r_r, vr_floor);
+      vt = update(vt, q_t, r_t, vt_floor);
+      if (vo > 0) vo = update(vo, q_o, r_o, vr_floor);
     }
     const bool mask_stable = it > 0 && prev == use;
     prev = use;
@@ -182,7 +204,7 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
       break;
     }
   }
-  rep.noise = {std::sqrt(vr), std::sqrt(vt)};
+  rep.noise = {std::sqrt(vr), std::sqrt(vt), std::sqrt(vo)};
   return rep;
 }
 

@@ -2,8 +2,11 @@
 // X, Y, Z and the noise levels of the measured poses, estimated together
 // (method `robust`; docs/calibration.md, "Noise levels from the data").
 //
-// The covariance of a sample's residual is linear in two variances (see
-// residual_model.hpp): cov_i = s_r^2 Q_r,i + 3 s_t^2 diag(0,0,0,1,1,1). Both
+// The covariance of a sample's residual is linear in three variances (see
+// residual_model.hpp): cov_i = s_r^2 Q_r,i + 3 s_t^2 diag(0,0,0,1,1,1) +
+// s_o^2 diag(1,1,1,0,0,0): the poses' rotation noise (through the lever
+// arms), their translation noise, and an orientation error of the residual
+// that does not reach the translation (model error). All three
 // are estimated by Foerstner's iterative variance-component estimation
 // (equivalent at convergence to restricted maximum likelihood):
 //   s_k^2 <- s_k^2 * (r^T P C_k P r) / r_k,  r_k = tr((P - P J N^-1 J^T P) C_k),
@@ -35,7 +38,7 @@ struct JointOptions {
 
 struct JointReport {
   NoiseModel noise;  // the estimate (or the prior, scaled, when not estimated)
-  double redundancy_rot = 0, redundancy_trans = 0;
+  double redundancy_rot = 0, redundancy_trans = 0, redundancy_orient = 0;
   int iterations = 0;
   bool converged = false;
   bool ok = true;            // false: a covariance was not positive definite

@@ -115,6 +115,7 @@ Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const No
   r.variance_factor = dof > 0 ? chi2_sum / dof : 0.0;
   r.noise = NoiseLevels{};
   r.noise.rot_deg = rad2deg(nm.rot_rad);
+  r.noise.orient_deg = rad2deg(nm.orient_rad);
   r.noise.trans_mm = nm.trans_mm;
   r.noise.prior_variance_factor = r.variance_factor;
   Eigen::LDLT<Mat18> ldlt(N.H);

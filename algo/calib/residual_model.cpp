@@ -65,6 +65,7 @@ Mat6 sample_covariance(const Sample& s, const Estimate& e, const NoiseModel& n) 
   // R_Y, all orthogonal: 3 s_t^2 I on d, nothing on theta.
   Mat6 cov = sample_rotation_covariance(s, e) * (n.rot_rad * n.rot_rad);
   cov.diagonal().tail<3>().array() += 3.0 * n.trans_mm * n.trans_mm;
+  cov.diagonal().head<3>().array() += n.orient_rad * n.orient_rad;
   return cov;
 }
 

@@ -32,7 +32,8 @@ Vec6 sample_residual(const Sample& s, const Estimate& e);
 void sample_residual_jacobian(const Sample& s, const Estimate& e, Vec6& r, Jac6x18& J);
 
 // Covariance of r propagated from the noise model, at the estimate:
-// s_r^2 Q_r + 3 s_t^2 diag(0, 0, 0, 1, 1, 1), linear in the two variances
+// s_r^2 Q_r + 3 s_t^2 diag(0, 0, 0, 1, 1, 1) + s_o^2 diag(1, 1, 1, 0, 0, 0),
+// linear in the three variances
 // (what the variance-component estimation of noise_estimate.hpp uses).
 Mat6 sample_covariance(const Sample& s, const Estimate& e, const NoiseModel& n);
 // Q_r: the covariance of r for unit rotation noise (1 rad^2) on A, B and C

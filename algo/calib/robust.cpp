@@ -50,6 +50,9 @@ CalibOutcome solve_robust(SampleSpan s, const RobustOptions& opt) {
   // of sqrt(2 / r), its square root half of that.
   nl.redundancy_rot = jr.redundancy_rot;
   nl.redundancy_trans = jr.redundancy_trans;
+  nl.redundancy_orient = jr.redundancy_orient;
+  nl.orient_deg = rad2deg(jr.noise.orient_rad);
+  nl.orient_deg_std = jr.redundancy_orient > 0 ? nl.orient_deg / std::sqrt(2.0 * jr.redundancy_orient) : 0.0;
   nl.rot_deg_std = jr.redundancy_rot > 0 ? nl.rot_deg / std::sqrt(2.0 * jr.redundancy_rot) : 0.0;
   nl.trans_mm_std = jr.redundancy_trans > 0 ? nl.trans_mm / std::sqrt(2.0 * jr.redundancy_trans) : 0.0;
   nl.iterations = jr.iterations;

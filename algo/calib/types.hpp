@@ -41,9 +41,14 @@ using SampleSpan = std::span<const Sample>;
 // Per-axis standard deviation of each measured pose (A, B and C alike):
 // measured = true * exp(rotation vector with this std per component), and
 // translation off by this std per axis (spec interfaces.md).
+// orient_rad (0 in the spec's model): an orientation error of the residual
+// itself, not carried through the lever arms into the translation; the
+// variance-component estimate uses it to absorb orientation errors that are
+// not pose noise (kinematic error of real robots), docs/calibration.md.
 struct NoiseModel {
   double rot_rad = deg2rad(0.05);
   double trans_mm = 0.1;
+  double orient_rad = 0.0;
 };
 
 struct Estimate {
@@ -78,7 +83,8 @@ struct NoiseLevels {
   bool estimated = false;
   double rot_deg = 0, trans_mm = 0;
   double rot_deg_std = 0, trans_mm_std = 0;
-  double redundancy_rot = 0, redundancy_trans = 0;  // r_k, summing to 6 n_inliers - 18
+  double orient_deg = 0, orient_deg_std = 0;  // NoiseModel::orient_rad, in degrees
+  double redundancy_rot = 0, redundancy_trans = 0, redundancy_orient = 0;  // r_k, summing to 6 n_inliers - 18
   int iterations = 0;                               // joint iterations until X, Y, Z and the noise settled
   // Sum of chi^2 under the prior noise over the inliers / (6 n - 18): 1 when
   // the prior is right; its 95 % band is 1 +- 1.96 sqrt(2 / dof).

@@ -1,9 +1,12 @@
 // `ovicut calibrate` (spec interfaces.md): sample file -> AXB = YCZ -> calib.json.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <utility>
 
+#include "algo/calib/model_check.hpp"
 #include "algo/calib/paper.hpp"
 #include "algo/calib/robust.hpp"
 #include "app/cli/commands.hpp"
@@ -19,6 +22,39 @@ namespace {
 void print_std(const char* name, const calib::PoseStd& s) {
   std::printf("  %s: rotation %.4f %.4f %.4f deg, translation %.4f %.4f %.4f mm\n", name, s.rot_deg(0), s.rot_deg(1),
               s.rot_deg(2), s.trans_mm(0), s.trans_mm(1), s.trans_mm(2));
+}
+
+// Whether the residuals fit the noise model, and the largest residuals with
+// both robots' flange positions, so that an error tied to a pose stands out.
+void print_model_check(calib::SampleSpan s, const calib::CalibResult& r) {
+  const calib::ModelCheck c = calib::check_model(s, r);
+  std::printf("model check: %s\n", c.consistent() ? "the residuals are consistent with the noise model"
+                                                   : "the residuals are NOT consistent with the noise model");
+  std::printf("  prior noise: variance factor %.3g (band 1 +- %.3g)%s\n", c.prior_variance_factor, c.prior_band,
+              c.prior_consistent ? "" : ": the configured noise is wrong");
+  std::printf("  tail: %zu inliers above the chi2(6) 95 %% quantile, %.1f expected (z %.1f)%s\n", c.tail_count,
+              c.tail_expected, c.tail_z, c.tail_consistent ? "" : ": errors not Gaussian");
+  std::printf("  rejected: %zu, %.1f expected on clean data%s\n", c.rejected, c.rejected_expected,
+              c.rejected_consistent ? "" : ": more than the noise explains");
+  std::printf("  residual correlation with the nearest pose: robot 1 %.2f, robot 2 %.2f (white noise < %.2f)%s\n",
+              c.corr_robot1, c.corr_robot2, c.corr_limit,
+              c.pose_consistent ? "" : ": errors repeat at neighbouring poses (kinematic or model error)");
+  std::array<std::size_t, 5> top{};  // indices by descending chi2
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < r.residuals.size(); ++i) {
+    if (k == top.size() && r.residuals[i].chi2 <= r.residuals[top[k - 1]].chi2) continue;
+    std::size_t j = k < top.size() ? k++ : k - 1;
+    top[j] = i;
+    for (; j > 0 && r.residuals[top[j]].chi2 > r.residuals[top[j - 1]].chi2; --j) std::swap(top[j], top[j - 1]);
+  }
+  std::printf("  largest residuals (sample: deg, mm, chi2; robot 1 flange mm; robot 2 flange mm):\n");
+  for (std::size_t t = 0; t < k; ++t) {
+    const std::size_t i = top[t];
+    const auto& x = r.residuals[i];
+    std::printf("    %zu: %.3f, %.3f, %.1f%s; (%.0f, %.0f, %.0f); (%.0f, %.0f, %.0f)\n", i, x.rot_deg, x.trans_mm,
+                x.chi2, x.outlier ? " outlier" : "", s[i].A.t(0), s[i].A.t(1), s[i].A.t(2), s[i].C.t(0), s[i].C.t(1),
+                s[i].C.t(2));
+  }
 }
 
 }  // namespace
@@ -89,6 +125,13 @@ int run_calibrate(const config::CellConfig& cfg, const CalibrateOptions& o) {
                 r.residuals[i].trans_mm);
   std::printf("rms residual: %.4f deg, %.4f mm (noise model %.3g deg / %.3g mm per pose, variance factor %.3g)\n",
               r.rms_rot_deg, r.rms_trans_mm, noise_deg, noise_mm, r.variance_factor);
+  if (r.noise.estimated)
+    std::printf(
+        "noise estimated from the data: %.4f +- %.4f deg, %.4f +- %.4f mm per pose, orientation error %.4f +- %.4f "
+        "deg (prior variance factor %.3g)\n",
+        r.noise.rot_deg, r.noise.rot_deg_std, r.noise.trans_mm, r.noise.trans_mm_std, r.noise.orient_deg,
+        r.noise.orient_deg_std, r.noise.prior_variance_factor);
+  print_model_check(samples->span(), r);
   std::printf("standard deviations (1 sigma):\n");
   print_std("X", r.std_X);
   print_std("Y", r.std_Y);

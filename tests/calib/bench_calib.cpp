@@ -117,6 +117,7 @@ void BM_Robust(benchmark::State& st) {
     *out = solve_robust(set->measured.span(), RobustOptions{});
     benchmark::DoNotOptimize(out->has_value());
   }
+  st.counters["iterations"] = (*out)->iterations;
 }
 void BM_RobustOutliers(benchmark::State& st) {
   auto set = test::make_set(43, static_cast<std::size_t>(st.range(0)), 0.05, 0.1, 0.1);
@@ -125,6 +126,19 @@ void BM_RobustOutliers(benchmark::State& st) {
     *out = solve_robust(set->measured.span(), RobustOptions{});
     benchmark::DoNotOptimize(out->has_value());
   }
+}
+// The prior 10x off in both directions' ratio: the noise estimation has to
+// move further (more joint iterations).
+void BM_RobustWrongPrior(benchmark::State& st) {
+  auto set = bench_set(static_cast<std::size_t>(st.range(0)));
+  auto out = std::make_unique<CalibOutcome>(unexpected(CalibError{}));
+  RobustOptions o;
+  o.noise = {deg2rad(0.5), 0.01};
+  for (auto _ : st) {
+    *out = solve_robust(set->measured.span(), o);
+    benchmark::DoNotOptimize(out->has_value());
+  }
+  st.counters["iterations"] = (*out)->iterations;
 }
 void BM_ClosedFormStart(benchmark::State& st) {
   auto set = bench_set(static_cast<std::size_t>(st.range(0)));
@@ -155,8 +169,9 @@ void BM_MlReference(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(ml_reference(set->measured.span(), set->truth, NoiseModel{}).cost);
 }
 
-BENCHMARK(BM_Robust)->Arg(50)->Arg(512)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_RobustOutliers)->Arg(50)->Arg(512)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Robust)->Arg(50)->Arg(500)->Arg(512)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RobustOutliers)->Arg(50)->Arg(500)->Arg(512)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RobustWrongPrior)->Arg(50)->Arg(500)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ClosedFormStart)->Arg(50)->Arg(512)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PaperClosedForm)->Arg(50)->Arg(512)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PaperIdentity)->Arg(50)->Arg(512)->Unit(benchmark::kMillisecond);

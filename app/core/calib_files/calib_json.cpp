@@ -151,6 +151,7 @@ std::string calib_json_text(const CalibFile& c) {
   if (const auto& n = c.noise_estimate)
     j["noise_estimate"] = {{"rotation_deg", n->rot_deg},          {"rotation_deg_std", n->rot_deg_std},
                            {"translation_mm", n->trans_mm},       {"translation_mm_std", n->trans_mm_std},
+                           {"orientation_deg", n->orient_deg},    {"orientation_deg_std", n->orient_deg_std},
                            {"redundancy_rotation", n->redundancy_rot}, {"redundancy_translation", n->redundancy_trans},
                            {"prior_variance_factor", n->prior_variance_factor}};
   json res = json::array();
