@@ -65,7 +65,8 @@ ModelCheck check_model(SampleSpan s, const CalibResult& r) {
   c.tail_consistent = std::abs(c.tail_z) <= 3.0;
   c.rejected = r.outliers.size();
   c.rejected_expected = kOutlierRate * static_cast<double>(s.size());
-  c.rejected_consistent = static_cast<double>(c.rejected) <= c.rejected_expected + 3.0 * std::sqrt(c.rejected_expected) + 1.0;
+  c.rejected_consistent =
+      static_cast<double>(c.rejected) <= c.rejected_expected + 3.0 * std::sqrt(c.rejected_expected) + 1.0;
   c.corr_robot1 = neighbour_correlation(s, r, w, 0);
   c.corr_robot2 = neighbour_correlation(s, r, w, 1);
   c.corr_limit = mm > 0 ? 3.0 / std::sqrt(3.0 * mm) : 0.0;

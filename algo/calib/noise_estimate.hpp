@@ -28,12 +28,12 @@ namespace ovicut::calib {
 
 struct JointOptions {
   NoiseModel prior;
-  bool estimate_noise = true;     // false: the prior as given (scale floored at 1 as before)
+  bool estimate_noise = true;  // false: the prior as given (scale floored at 1 as before)
   bool reject_outliers = true;
-  double outlier_chi2 = 22.458;   // chi^2(6) quantile 0.999: 0.1 % false rejections on clean data
-  double huber_chi2 = 12.592;     // chi^2(6) quantile 0.95: Huber corner, 5 % of clean samples down-weighted
+  double outlier_chi2 = 22.458;  // chi^2(6) quantile 0.999: 0.1 % false rejections on clean data
+  double huber_chi2 = 12.592;    // chi^2(6) quantile 0.95: Huber corner, 5 % of clean samples down-weighted
   int max_iterations = 60;
-  int mask_iterations = 25;       // after this many, the inlier set is frozen (no flip-flop at the threshold)
+  int mask_iterations = 25;  // after this many, the inlier set is frozen (no flip-flop at the threshold)
 };
 
 struct JointReport {
@@ -41,8 +41,8 @@ struct JointReport {
   double redundancy_rot = 0, redundancy_trans = 0, redundancy_orient = 0;
   int iterations = 0;
   bool converged = false;
-  bool ok = true;            // false: a covariance was not positive definite
-  std::size_t inliers = 0;   // < kMinInliers: too few consistent samples
+  bool ok = true;           // false: a covariance was not positive definite
+  std::size_t inliers = 0;  // < kMinInliers: too few consistent samples
 };
 
 // Refines e in place from its start; `use` receives the inliers.

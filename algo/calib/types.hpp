@@ -83,9 +83,9 @@ struct NoiseLevels {
   bool estimated = false;
   double rot_deg = 0, trans_mm = 0;
   double rot_deg_std = 0, trans_mm_std = 0;
-  double orient_deg = 0, orient_deg_std = 0;  // NoiseModel::orient_rad, in degrees
+  double orient_deg = 0, orient_deg_std = 0;                               // NoiseModel::orient_rad, in degrees
   double redundancy_rot = 0, redundancy_trans = 0, redundancy_orient = 0;  // r_k, summing to 6 n_inliers - 18
-  int iterations = 0;                               // joint iterations until X, Y, Z and the noise settled
+  int iterations = 0;  // joint iterations until X, Y, Z and the noise settled
   // Sum of chi^2 under the prior noise over the inliers / (6 n - 18): 1 when
   // the prior is right; its 95 % band is 1 +- 1.96 sqrt(2 / dof).
   double prior_variance_factor = 0;

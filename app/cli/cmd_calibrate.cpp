@@ -29,7 +29,7 @@ void print_std(const char* name, const calib::PoseStd& s) {
 void print_model_check(calib::SampleSpan s, const calib::CalibResult& r) {
   const calib::ModelCheck c = calib::check_model(s, r);
   std::printf("model check: %s\n", c.consistent() ? "the residuals are consistent with the noise model"
-                                                   : "the residuals are NOT consistent with the noise model");
+                                                  : "the residuals are NOT consistent with the noise model");
   std::printf("  prior noise: variance factor %.3g (band 1 +- %.3g)%s\n", c.prior_variance_factor, c.prior_band,
               c.prior_consistent ? "" : ": the configured noise is wrong");
   std::printf("  tail: %zu inliers above the chi2(6) 95 %% quantile, %.1f expected (z %.1f)%s\n", c.tail_count,

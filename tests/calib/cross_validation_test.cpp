@@ -109,7 +109,9 @@ void run(const RealSet& set) {
   }
 }
 
-TEST(CalibCrossValidation, NaoBeatsPlainLeastSquaresInTranslationWhateverThePrior) { run({"nao_ma2018.csv", 0.3, 0.5, 0.012}); }
+TEST(CalibCrossValidation, NaoBeatsPlainLeastSquaresInTranslationWhateverThePrior) {
+  run({"nao_ma2018.csv", 0.3, 0.5, 0.012});
+}
 TEST(CalibCrossValidation, AbbIrb120BeatsPlainLeastSquaresWhateverThePrior) {
   run({"abb_irb120_dual_tf2.csv", 1.5, 5.0});
 }

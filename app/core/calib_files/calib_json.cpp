@@ -149,10 +149,14 @@ std::string calib_json_text(const CalibFile& c) {
   j["noise_rot_deg"] = c.noise_rot_deg;
   j["noise_mm"] = c.noise_mm;
   if (const auto& n = c.noise_estimate)
-    j["noise_estimate"] = {{"rotation_deg", n->rot_deg},          {"rotation_deg_std", n->rot_deg_std},
-                           {"translation_mm", n->trans_mm},       {"translation_mm_std", n->trans_mm_std},
-                           {"orientation_deg", n->orient_deg},    {"orientation_deg_std", n->orient_deg_std},
-                           {"redundancy_rotation", n->redundancy_rot}, {"redundancy_translation", n->redundancy_trans},
+    j["noise_estimate"] = {{"rotation_deg", n->rot_deg},
+                           {"rotation_deg_std", n->rot_deg_std},
+                           {"translation_mm", n->trans_mm},
+                           {"translation_mm_std", n->trans_mm_std},
+                           {"orientation_deg", n->orient_deg},
+                           {"orientation_deg_std", n->orient_deg_std},
+                           {"redundancy_rotation", n->redundancy_rot},
+                           {"redundancy_translation", n->redundancy_trans},
                            {"prior_variance_factor", n->prior_variance_factor}};
   json res = json::array();
   for (const auto& r : c.residuals)
