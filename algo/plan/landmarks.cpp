@@ -7,47 +7,36 @@
 namespace ovicut::plan {
 namespace {
 
-constexpr double kTipFitRadiusMm = 25.0;  // points round the farthest one used for the end's sphere
-constexpr std::size_t kTipFitMinPoints = 20;
+constexpr std::size_t kTipRank = 4;  // the largest distance: the 4th farthest point (a lone speck does not set it)
+constexpr double kEndBandMm = 1.0;   // support of z_neck / z_hindleg: points within this of the extreme
 
-// The farthest point of a foreleg, from the sphere fitted to the points
-// within kTipFitRadiusMm of the farthest sample: the end of a limb is
-// rounded, the scans see its outermost band only at grazing angles, so the
-// farthest sample is a noisy pick from a sparse band, up to ~3 mm too high or
-// low. The fitted end's farthest point from the centre line (at the sphere
-// centre's height) is what the definition asks for, without the noise. Falls
-// back to the sample when the fit is ill-posed.
-Vec3 refine_tip(std::span<const cloud::Point> cloud, const Vec3& tip, const Eigen::Vector2d& centre) {
-  // Algebraic sphere fit: |p|^2 = 2 c.p + d, linear in (c, d); centred on tip.
-  Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
-  Eigen::Vector4d b = Eigen::Vector4d::Zero();
+struct Moments {
+  double w = 0;
+  Vec3 s = Vec3::Zero();
+  double szz = 0;
   std::size_t n = 0;
-  const double r2 = kTipFitRadiusMm * kTipFitRadiusMm;
-  for (const auto& p : cloud) {
-    const Vec3 q = p.cast<double>() - tip;
-    if (q.squaredNorm() > r2) continue;
-    const Eigen::Vector4d row(2 * q.x(), 2 * q.y(), 2 * q.z(), 1.0);
-    A += row * row.transpose();
-    b += row * q.squaredNorm();
+  void add(const Vec3& p, double wt) {
+    w += wt;
+    s += wt * p;
+    szz += wt * p.z() * p.z();
     ++n;
   }
-  if (n < kTipFitMinPoints) return tip;
-  const Eigen::Vector4d x = A.ldlt().solve(b);
-  const Vec3 c = x.head<3>();
-  const double rr = x(3) + c.squaredNorm();
-  if (!x.allFinite() || rr <= 0) return tip;
-  const double r = std::sqrt(rr);
-  const Vec3 cw = c + tip;
-  Eigen::Vector2d h = cw.head<2>() - centre;
-  // A plausible end: a radius of a limb, its centre inward of the sample.
-  if (r < 5.0 || r > 2 * kTipFitRadiusMm || h.norm() < 1e-6 || (tip - cw).norm() > 1.5 * r) return tip;
-  h.normalize();
-  return Vec3(cw.x() + r * h.x(), cw.y() + r * h.y(), cw.z());
+  [[nodiscard]] Vec3 mean() const { return s / w; }
+  [[nodiscard]] double sd_z() const {
+    const double m = s.z() / w;
+    return std::sqrt(std::max(0.0, szz / w - m * m));
+  }
+};
+
+PlanError unsupported(const char* what, const LandmarkSupport& s, const char* why) {
+  return make_error(PlanErrorCode::LandmarkUnsupported, "%s not supported: %zu points, spread %.2f mm (%s)", what,
+                    s.points, s.spread_mm, why);
 }
 
 }  // namespace
 
-Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const PlanParams& prm) {
+Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
+                                              const PlanParams& prm) {
   if (cloud.size() < 100)
     return unexpected(make_error(PlanErrorCode::EmptyCloud, "empty cloud: %zu points after filtering", cloud.size()));
   Landmarks lm;
@@ -60,16 +49,24 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
   lm.z_max = zmax;
   const double h = zmax - zmin;
   const double m0 = zmin + h / 3, m1 = zmin + 2 * h / 3;
+  // Centre line: the area-weighted centroid of the surface in the middle
+  // third (each voxel weighted by the area it stands for, area_weights.hpp).
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double wsum = 0, r2sum = 0;
   std::size_t n = 0;
   for (const auto& p : cloud)
     if (p.z() >= m0 && p.z() <= m1) {
-      sum += p.head<2>().cast<double>();
+      const double w = area.weight(p);
+      const Eigen::Vector2d q = p.head<2>().cast<double>();
+      sum += w * q;
+      r2sum += w * q.squaredNorm();
+      wsum += w;
       ++n;
     }
   if (n == 0) return unexpected(make_error(PlanErrorCode::EmptyCloud, "no points in the middle third of the height"));
-  const Eigen::Vector2d c = sum / static_cast<double>(n);
+  const Eigen::Vector2d c = sum / wsum;
   lm.centre = c;
+  lm.support[0] = LandmarkSupport{n, std::sqrt(std::max(0.0, r2sum / wsum - c.squaredNorm()))};
   double body_reach = 0;
   for (const auto& p : cloud)
     if (p.z() >= m0 && p.z() <= m1) body_reach = std::max(body_reach, (p.head<2>().cast<double>() - c).norm());
@@ -82,30 +79,68 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
         make_error(PlanErrorCode::EmptyCloud, "no points within %.0f mm of the centre line", prm.centre_radius_mm));
   lm.z_neck = z_neck;
   lm.z_hindleg = zmax;
+  {
+    Moments neck, hind;
+    for (const auto& p : cloud) {
+      if (p.z() <= z_neck + kEndBandMm && (p.head<2>().cast<double>() - c).squaredNorm() <= r2)
+        neck.add(p.cast<double>(), 1.0);
+      if (p.z() >= zmax - kEndBandMm) hind.add(p.cast<double>(), 1.0);
+    }
+    lm.support[1] = LandmarkSupport{neck.n, neck.sd_z()};
+    lm.support[4] = LandmarkSupport{hind.n, hind.sd_z()};
+  }
+  // Foreleg tips: on each side of the centre line (in y), below half the
+  // height between z_neck and z_hindleg, the largest horizontal distance
+  // from the centre line (kTipRank-th farthest point), then the
+  // area-weighted centroid of the points within tip_band_mm of it.
   const double top = z_neck + 0.5 * (zmax - z_neck);
-  std::array<double, 2> best{-1.0, -1.0};
+  std::array<std::array<double, kTipRank>, 2> far{};
+  for (auto& f : far) f.fill(-1.0);
   for (const auto& p : cloud) {
     if (p.z() < z_neck || p.z() > top) continue;
     const Eigen::Vector2d d = p.head<2>().cast<double>() - c;
-    const int side = d.y() < 0 ? 0 : 1;
+    auto& f = far[d.y() < 0 ? 0 : 1];
     const double r = d.norm();
-    if (r > best[static_cast<std::size_t>(side)]) {
-      best[static_cast<std::size_t>(side)] = r;
-      lm.foreleg_tip[static_cast<std::size_t>(side)] = p.cast<double>();
-    }
+    if (r <= f.back()) continue;
+    std::size_t i = kTipRank - 1;
+    for (; i > 0 && f[i - 1] < r; --i) f[i] = f[i - 1];
+    f[i] = r;
   }
-  for (int s = 0; s < 2; ++s) {
-    const double need = body_reach + prm.foreleg_min_reach_mm;
-    if (best[static_cast<std::size_t>(s)] >= need)
-      lm.foreleg_tip[static_cast<std::size_t>(s)] = refine_tip(cloud, lm.foreleg_tip[static_cast<std::size_t>(s)], c);
-    if (best[static_cast<std::size_t>(s)] < need)
+  const double need = body_reach + prm.foreleg_min_reach_mm;
+  for (std::size_t s = 0; s < 2; ++s) {
+    const double reach = std::max(far[s].front(), 0.0);
+    if (far[s].back() < need)
       return unexpected(make_error(PlanErrorCode::MissingForeleg,
                                    "missing foreleg on the %s side: farthest point %.0f mm from the centre line, "
                                    "a foreleg reaches at least %.0f mm",
-                                   s == 0 ? "low-y" : "high-y", std::max(0.0, best[static_cast<std::size_t>(s)]),
-                                   need));
+                                   s == 0 ? "low-y" : "high-y", reach, need));
+  }
+  for (std::size_t s = 0; s < 2; ++s) {
+    const double band = far[s].back() - prm.tip_band_mm;
+    Moments tip;
+    for (const auto& p : cloud) {
+      if (p.z() < z_neck || p.z() > top) continue;
+      const Eigen::Vector2d d = p.head<2>().cast<double>() - c;
+      if ((d.y() < 0 ? 0u : 1u) != s || d.norm() < band) continue;
+      tip.add(p.cast<double>(), area.weight(p));
+    }
+    lm.foreleg_tip[s] = tip.mean();
+    lm.support[2 + s] = LandmarkSupport{tip.n, tip.sd_z()};
   }
   lm.z_foreleg = 0.5 * (lm.foreleg_tip[0].z() + lm.foreleg_tip[1].z());
+  // Support: enough points under each tip and at the neck's end (the
+  // spread is reported, not tested: a tip band's spread is its geometry,
+  // ~6-8 mm on a rounded end, not noise).
+  {
+    static constexpr std::array<const char*, 5> kNames{"centre line", "z_neck", "foreleg tip on the low-y side",
+                                                       "foreleg tip on the high-y side", "z_hindleg"};
+    for (std::size_t k = 1; k < 5; ++k) {
+      const LandmarkSupport& sp = lm.support[k];
+      const bool tip = k == 2 || k == 3;
+      const auto min_n = static_cast<std::size_t>(std::max(1, tip ? prm.min_tip_points : prm.min_neck_points));
+      if (k != 4 && sp.points < min_n) return unexpected(unsupported(kNames[k], sp, "too few points"));
+    }
+  }
   if (!(lm.z_neck < lm.z_foreleg && lm.z_foreleg < lm.z_hindleg))
     return unexpected(make_error(PlanErrorCode::LandmarksOutOfOrder,
                                  "landmarks out of order: z_neck %.1f, z_foreleg %.1f, z_hindleg %.1f mm "

@@ -1,27 +1,35 @@
 #pragma once
 // The landmarks of cutting-scheme.md on the merged, outlier-filtered cloud:
-// - centre line: vertical line through the centroid (x, y) of the points in
-//   the middle third of the cloud's height;
+// - centre line: vertical line through the area-weighted centroid (x, y) of
+//   the surface in the middle third of the cloud's height (each voxel
+//   centroid weighted by the area it stands for: area_weights.hpp);
 // - z_neck: height of the lowest point within centre_radius_mm (horizontal)
 //   of the centre line;
 // - foreleg tips: in the lower half between z_neck and z_hindleg, on each side
-//   of the centre line across y, the point farthest (horizontally) from the
-//   centre line; it must reach foreleg_min_reach_mm beyond the body's widest
-//   point in the middle third, else that foreleg is missing;
+//   of the centre line across y, the area-weighted centroid of the points
+//   within tip_band_mm (5) of the largest horizontal distance from the centre
+//   line (taken at the 4th farthest point, so a lone speck does not set it);
+//   it must reach foreleg_min_reach_mm beyond the body's widest point in the
+//   middle third, else that foreleg is missing;
 // - z_foreleg: mean height of the two tips; z_hindleg: the highest point.
 // Refused (error value): empty cloud, a missing foreleg, landmarks out of
-// order (z_neck < z_foreleg < z_hindleg), height outside the envelope.
+// order (z_neck < z_foreleg < z_hindleg), height outside the envelope, a
+// landmark not supported (Landmarks::support: too few points for a tip or
+// the neck, or a tip height whose standard error exceeds
+// max_landmark_sem_mm).
 // The width and facing checks need cut 4's path and are done by the planner.
 #include <span>
 
 #include "algo/base/expected.hpp"
+#include "algo/cloud/area_weights.hpp"
 #include "algo/cloud/point_cloud.hpp"
 #include "algo/plan/plan_params.hpp"
 #include "algo/plan/plan_types.hpp"
 
 namespace ovicut::plan {
 
-Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const PlanParams& prm);
+Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
+                                              const PlanParams& prm);
 
 // The heights of cuts 1, 3, 4, 5, 6, 7 (in that order) from the landmarks.
 std::array<double, 6> cut_heights(const Landmarks& lm, const PlanParams& prm);

@@ -32,6 +32,13 @@ struct PlanParams {
   // A foreleg tip must lie this much farther from the centre line than the
   // body's widest point in the middle third of the height.
   double foreleg_min_reach_mm = 20.0;
+  // A foreleg tip is the centroid of the points within tip_band_mm of the
+  // foreleg's largest distance from the centre line (cutting-scheme.md).
+  double tip_band_mm = 5.0;
+  // Support below which a landmark is refused (landmarks.support): points
+  // in a foreleg's tip band, points within 1 mm of the neck's end.
+  int min_tip_points = 12;
+  int min_neck_points = 4;
   // capacities
   std::size_t max_points = 300000 * 32;  // points read (merged)
   std::size_t max_voxels = 2000000;      // voxels after downsampling

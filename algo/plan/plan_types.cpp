@@ -16,6 +16,8 @@ const char* to_string(PlanErrorCode c) {
       return "landmarks out of order";
     case PlanErrorCode::MissingForeleg:
       return "missing foreleg";
+    case PlanErrorCode::LandmarkUnsupported:
+      return "landmark not supported";
     case PlanErrorCode::SlabTooFewPoints:
       return "slab with too few points";
     case PlanErrorCode::TooManyWaypoints:

@@ -15,6 +15,15 @@ namespace ovicut::plan {
 
 inline constexpr int kCutCount = 7;
 
+// How well the cloud supports one landmark (plan.json landmarks.support):
+// the points its estimate rests on and their spread (mm; for the centre line
+// the horizontal radius of gyration, for heights the standard deviation of
+// the supporting points' z).
+struct LandmarkSupport {
+  std::size_t points = 0;
+  double spread_mm = 0;
+};
+
 struct Landmarks {
   double z_neck = 0, z_foreleg = 0, z_hindleg = 0;
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();             // centre line (x, y) in {O2}
@@ -22,6 +31,8 @@ struct Landmarks {
   double body_width_cut4 = 0;                                   // y-extent of the slab at cut 4, mm
   double facing_deg = 0;        // angle between the back's mean outward normal and the direction to the scanning robot
   double z_min = 0, z_max = 0;  // extent of the filtered cloud
+  // [0] centre line, [1] z_neck, [2] foreleg tip low-y, [3] foreleg tip high-y, [4] z_hindleg
+  std::array<LandmarkSupport, 5> support{};
 };
 
 // One tool pose on a path. p is on the carcass surface (plan.json "p"); the
@@ -70,6 +81,7 @@ enum class PlanErrorCode {
   FacingOutOfRange,
   LandmarksOutOfOrder,
   MissingForeleg,
+  LandmarkUnsupported,
   SlabTooFewPoints,
   TooManyWaypoints,
   Degenerate,

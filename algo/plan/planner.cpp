@@ -13,6 +13,12 @@ namespace {
 constexpr std::size_t kMaxSlabPoints = 200000;
 constexpr std::size_t kMaxNodes = 4096;
 constexpr std::size_t kMaxVia = 8;
+// Area cells of 4 voxels (8 mm): a plane fitted there to a 2 mm-sampled
+// surface rests on ~16 centroids, and a body of 50 mm radius or more
+// bends less than 0.2 mm across it. A surface puts at least ~4 voxels in
+// each cell it crosses, so a quarter of the voxel capacity holds every cell.
+constexpr double kAreaCellVoxels = 4.0;
+constexpr std::size_t kVoxelsPerAreaCell = 4;
 constexpr std::size_t kCut2TangentHalfWindow = 5;
 constexpr double kViaMarginMm = 10.0;
 constexpr std::array<int, 6> kHorizontalIds{1, 3, 4, 5, 6, 7};
@@ -22,6 +28,8 @@ Planner::Planner(const PlanParams& prm) : prm_(prm) {
   voxels_.reserve(prm.max_voxels);
   filtered_.reserve(prm.max_voxels);
   filter_.reserve(prm.max_voxels, static_cast<float>(2 * prm.voxel_mm));
+  area_.reserve(prm.max_voxels / kVoxelsPerAreaCell, static_cast<float>(prm.voxel_mm),
+                static_cast<float>(kAreaCellVoxels * prm.voxel_mm));
   const std::size_t slab_cap = std::min(kMaxSlabPoints, prm.max_voxels);
   for (auto& s : slabs_) s.reserve(slab_cap);
   tracer_.reserve(slab_cap, kMaxNodes, prm.max_waypoints_per_cut);
@@ -135,7 +143,8 @@ Expected<const Plan*, PlanError> Planner::plan(std::size_t points_in) {
     c.branch = -1;
   }
   const auto pts = filtered_.points();
-  auto lm = find_landmarks(pts, prm_);
+  area_.build(pts);
+  auto lm = find_landmarks(pts, area_, prm_);
   if (!lm) return unexpected(lm.error());
   plan_.landmarks = *lm;
   Landmarks& L = plan_.landmarks;

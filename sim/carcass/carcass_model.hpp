@@ -30,6 +30,7 @@ namespace ovicut::sim {
 // half-width (y), back (x >= 0) and belly (x < 0) semi-axes, mm.
 struct BodyKnot {
   double z_frac = 0, half_width_mm = 0, back_mm = 0, belly_mm = 0;
+  double spine_x_mm = 0;  // the section's centre off the axis toward the back (family 2's arched spine)
 };
 
 // A limb in {C}: a round cone from root (inside the body) to end, radii at
@@ -48,8 +49,16 @@ struct CarcassParams {
   double height_mm = 1150;                     // z_hindleg - z_neck (the higher hind leg)
   // body: knots from the neck end (z_frac 0) to the crotch (last knot)
   std::vector<BodyKnot> body;
-  // [0] low-y, [1] high-y ({C} y < 0 and > 0)
+  // 1: lofted ellipses, straight round-cone limbs, flat neck end and rump;
+  // 2: swept superellipses (body_exponent) along an arched spine, jointed
+  // limbs of tapered capsules (upper_limbs: thigh and upper arm), a
+  // rounded neck and a domed rump.
+  int family = 1;
+  double body_exponent = 2.0;
+  // [0] low-y, [1] high-y ({C} y < 0 and > 0); for family 2 the distal
+  // segments (shank, forearm with the tip)
   std::array<LimbParams, 2> hind_legs, forelegs;
+  std::vector<LimbParams> upper_limbs;  // family 2: proximal segments, joined to the distal ones
   // descriptive values the limbs were built from (not read back)
   std::array<double, 2> foreleg_below_horizontal_deg{0, 0};
   std::array<double, 2> foreleg_toward_back_deg{0, 0};
@@ -69,6 +78,10 @@ class CarcassModel {
   // x 1300..1500, y -30..30, neck end z 350..550, yaw -10..10 deg.
   static CarcassModel random(std::uint64_t seed);
   static CarcassModel nominal();  // mid-envelope, yaw 0
+  // The second, independent shape family (see CarcassParams::family) over
+  // the same envelope, with the wider variation of issue 10: foreleg slope
+  // 5..40 deg, foreleg length 230..330 mm, tip radius 20..25 mm, yaw +-6 deg.
+  static CarcassModel random_family2(std::uint64_t seed);
   explicit CarcassModel(const CarcassParams& p);
 
   [[nodiscard]] const CarcassParams& params() const { return params_; }
@@ -84,6 +97,9 @@ class CarcassModel {
   [[nodiscard]] double distance_to_surface(const Vec3& p_O2) const;
   // Signed: negative inside the carcass.
   [[nodiscard]] double signed_distance(const Vec3& p_O2) const;
+  // The outward unit normal of the surface at a point on (or within a
+  // millimetre of) it: the normal of the primitive whose surface is nearest.
+  [[nodiscard]] Vec3 surface_normal(const Vec3& p_O2) const;
   // Inside the solid (cheap; no distance computed).
   [[nodiscard]] bool contains(const Vec3& p_O2) const;
   // First hit of the ray origin + t dir (dir unit, t > 0) with the surface;
@@ -95,7 +111,7 @@ class CarcassModel {
   CarcassParams params_;
   Pose frame_;  // {O2} -> {C}
   shape::Loft body_;
-  std::array<shape::RoundCone, 4> limbs_;  // hind 0, hind 1, fore 0, fore 1
+  std::vector<shape::RoundCone> limbs_;  // hind 0, hind 1, fore 0, fore 1, then the upper limbs
   CarcassTruth truth_;
 };
 

@@ -58,6 +58,39 @@ void ellipse_nearest(double a, double b, double px, double py, double& ox, doubl
   oy = b * ty;
 }
 
+// Nearest point of the superellipse quadrant (a c^(2/e), b s^(2/e)) to
+// (px, py), both >= 0: sampled, then refined by golden section.
+void superellipse_nearest(double a, double b, double e, double px, double py, double& ox, double& oy) {
+  auto at = [&](double th, double& x, double& y) {
+    x = a * std::pow(std::cos(th), 2.0 / e);
+    y = b * std::pow(std::sin(th), 2.0 / e);
+  };
+  auto d2 = [&](double th) {
+    double x = 0, y = 0;
+    at(th, x, y);
+    return (x - px) * (x - px) + (y - py) * (y - py);
+  };
+  constexpr int kSamples = 48;
+  const double step = 0.5 * kPi / kSamples;
+  int best = 0;
+  double bd = d2(0);
+  for (int i = 1; i <= kSamples; ++i) {
+    const double v = d2(i * step);
+    if (v < bd) bd = v, best = i;
+  }
+  double lo = std::max(0.0, (best - 1) * step), hi = std::min(0.5 * kPi, (best + 1) * step);
+  const double gr = 0.6180339887498949;
+  double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo), f1 = d2(x1), f2 = d2(x2);
+  for (int k = 0; k < 40 && hi - lo > 1e-9; ++k) {
+    if (f1 < f2) {
+      hi = x2, x2 = x1, f2 = f1, x1 = hi - gr * (hi - lo), f1 = d2(x1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2, x2 = lo + gr * (hi - lo), f2 = d2(x2);
+    }
+  }
+  at(f1 < f2 ? x1 : x2, ox, oy);
+}
+
 }  // namespace
 
 bool clip_to_box(const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, double& t0, double& t1) {
@@ -78,20 +111,23 @@ bool clip_to_box(const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, d
 
 // ---- Loft -------------------------------------------------------------------
 
-Loft::Loft(const std::vector<double>& z, const std::vector<Section>& s) {
-  std::vector<double> w(z.size()), b(z.size()), f(z.size());
+Loft::Loft(const std::vector<double>& z, const std::vector<Section>& s, double exponent) : e_(exponent) {
+  std::vector<double> w(z.size()), b(z.size()), f(z.size()), x0(z.size());
   for (std::size_t i = 0; i < z.size(); ++i) {
     w[i] = s[i].half_width_mm;
     b[i] = s[i].back_mm;
     f[i] = s[i].belly_mm;
+    x0[i] = s[i].spine_x_mm;
   }
   const auto mw = monotone_slopes(z, w), mb = monotone_slopes(z, b), mf = monotone_slopes(z, f);
+  const auto mx = monotone_slopes(z, x0);
   top_ = z.back();
   const auto n = static_cast<std::size_t>(std::ceil(top_)) + 1;
   table_.resize(n + 1);
   for (std::size_t i = 0; i <= n; ++i) {
     const double zi = std::min(static_cast<double>(i), top_);
-    table_[i] = Row{hermite(z, w, mw, zi), hermite(z, b, mb, zi), hermite(z, f, mf, zi), 0, 0, 0};
+    table_[i] =
+        Row{hermite(z, w, mw, zi), hermite(z, b, mb, zi), hermite(z, f, mf, zi), 0, 0, 0, hermite(z, x0, mx, zi), 0};
   }
   double wmax = 0, bmax = 0, fmax = 0;
   for (std::size_t i = 0; i <= n; ++i) {
@@ -100,15 +136,16 @@ Loft::Loft(const std::vector<double>& z, const std::vector<Section>& s) {
     table_[i].dw = (table_[hi].w - table_[lo].w) / dz;
     table_[i].db = (table_[hi].b - table_[lo].b) / dz;
     table_[i].df = (table_[hi].f - table_[lo].f) / dz;
+    table_[i].dx0 = (table_[hi].x0 - table_[lo].x0) / dz;
     if (i < n) {  // one-sided: the slope of the linear interpolation between rows
       const Row& q = table_[i + 1];
       const double m_here = std::min({table_[i].w, table_[i].b, table_[i].f}), m_next = std::min({q.w, q.b, q.f});
       slope_ = std::max({slope_, std::abs(q.w - table_[i].w), std::abs(q.b - table_[i].b), std::abs(q.f - table_[i].f),
-                         std::abs(m_next - m_here)});
+                         std::abs(m_next - m_here), std::abs(q.x0 - table_[i].x0)});
     }
     wmax = std::max(wmax, table_[i].w);
-    bmax = std::max(bmax, table_[i].b);
-    fmax = std::max(fmax, table_[i].f);
+    bmax = std::max(bmax, table_[i].b + std::max(0.0, table_[i].x0));
+    fmax = std::max(fmax, table_[i].f - std::min(0.0, table_[i].x0));
   }
   box_min_ = Vec3(-fmax - 1, -wmax - 1, -1);
   box_max_ = Vec3(bmax + 1, wmax + 1, top_ + 1);
@@ -121,19 +158,27 @@ Loft::Row Loft::row(double z) const {
   const Row& a = table_[i];
   const Row& b = table_[i + 1];
   auto l = [s](double p, double q) { return p + s * (q - p); };
-  return Row{l(a.w, b.w), l(a.b, b.b), l(a.f, b.f), l(a.dw, b.dw), l(a.db, b.db), l(a.df, b.df)};
+  return Row{l(a.w, b.w),   l(a.b, b.b),   l(a.f, b.f),   l(a.dw, b.dw),
+             l(a.db, b.db), l(a.df, b.df), l(a.x0, b.x0), l(a.dx0, b.dx0)};
 }
 
 Section Loft::section(double z) const {
   const Row r = row(z);
-  return Section{r.w, r.b, r.f};
+  return Section{r.w, r.b, r.f, r.x0};
+}
+
+double Loft::norm_e(double u, double v) const {
+  if (e_ == 2.0) return std::sqrt(u * u + v * v);
+  return std::pow(std::pow(std::abs(u), e_) + std::pow(std::abs(v), e_), 1.0 / e_);
 }
 
 double Loft::bound(const Vec3& p, double* g_out) const {
   const Row r = row(p.z());
-  const double a = p.x() >= 0 ? r.b : r.f;
-  const double u = p.x() / a, v = p.y() / r.w;
-  const double g = std::sqrt(u * u + v * v) - 1.0;
+  const double x = p.x() - r.x0;
+  const double a = x >= 0 ? r.b : r.f;
+  const double u = x / a, v = p.y() / r.w;
+  // |.|_e <= |.|_2 for e >= 2: (norm - 1) * min semi-axis stays a lower bound.
+  const double g = norm_e(u, v) - 1.0;
   if (g_out) *g_out = g;
   const double hs = g * std::min({r.w, r.b, r.f});
   return std::max({hs, -p.z(), p.z() - top_});
@@ -141,14 +186,18 @@ double Loft::bound(const Vec3& p, double* g_out) const {
 
 Vec3 Loft::normal(const Vec3& p) const {
   const Row r = row(p.z());
-  const bool back = p.x() >= 0;
+  const double x = p.x() - r.x0;
+  const bool back = x >= 0;
   const double a = back ? r.b : r.f, da = back ? r.db : r.df;
-  const double u = p.x() / a, v = p.y() / r.w;
-  const double rr = std::max(std::sqrt(u * u + v * v), 1e-12);
+  const double u = x / a, v = p.y() / r.w;
+  const double rr = std::max(norm_e(u, v), 1e-12);
   const double hs = (rr - 1.0) * std::min({r.w, r.b, r.f});
   if (-p.z() >= hs && -p.z() >= p.z() - top_) return Vec3(0, 0, -1);
   if (p.z() - top_ >= hs) return Vec3(0, 0, 1);
-  const Vec3 g(u / (a * rr), v / (r.w * rr), -(u * u * da / a + v * v * r.dw / r.w) / rr);
+  // dF/du, dF/dv of F = |(u, v)|_e; u = (x - x0(z)) / a(z), v = y / w(z).
+  const double gu = (u < 0 ? -1.0 : 1.0) * std::pow(std::abs(u) / rr, e_ - 1.0);
+  const double gv = (v < 0 ? -1.0 : 1.0) * std::pow(std::abs(v) / rr, e_ - 1.0);
+  const Vec3 g(gu / a, gv / r.w, -gu * (u * da + r.dx0) / a - gv * v * r.dw / r.w);
   return g.normalized();
 }
 
@@ -191,18 +240,16 @@ bool Loft::intersect(const Vec3& o, const Vec3& d, double t_min, double t_max, d
 
 double Loft::section_distance(double x, double y, double z) const {
   const Row r = row(z);
+  x -= r.x0;
   const double ax = std::abs(x), ay = std::abs(y);
-  double qx = 0, qy = 0;
-  double dist = 0;
-  if (x >= 0) {
-    ellipse_nearest(r.b, r.w, ax, ay, qx, qy);
-    dist = std::hypot(ax - qx, ay - qy);
-  } else {
-    ellipse_nearest(r.f, r.w, ax, ay, qx, qy);
-    dist = std::hypot(ax - qx, ay - qy);
-  }
   const double a = x >= 0 ? r.b : r.f;
-  const bool inside = (x / a) * (x / a) + (y / r.w) * (y / r.w) < 1.0;
+  double qx = 0, qy = 0;
+  if (e_ == 2.0)
+    ellipse_nearest(a, r.w, ax, ay, qx, qy);
+  else
+    superellipse_nearest(a, r.w, e_, ax, ay, qx, qy);
+  const double dist = std::hypot(ax - qx, ay - qy);
+  const bool inside = norm_e(x / a, y / r.w) < 1.0;
   return inside ? -dist : dist;
 }
 

@@ -14,11 +14,15 @@
 
 namespace ovicut::sim::shape {
 
-// One height of the body's profile: the section there is two half-ellipses
-// sharing the y semi-axis: x >= 0 (the back) with semi-axis back_mm, x < 0
-// (the opened belly) with belly_mm, |y| up to half_width_mm.
+// One height of the body's profile: the section there is two half
+// superellipses |u|^e + |v|^e = 1 sharing the y semi-axis: x >= spine_x_mm
+// (the back) with semi-axis back_mm, x < spine_x_mm (the opened belly) with
+// belly_mm, |y| up to half_width_mm. e = 2 (ellipses) is the first shape
+// family; the second sweeps squarer sections (e up to ~3.5) along a spine
+// that arches toward the back (spine_x_mm). The exponent is one per body.
 struct Section {
   double half_width_mm = 0, back_mm = 0, belly_mm = 0;
+  double spine_x_mm = 0;
 };
 
 // The body: sections interpolated (monotone cubic) between knots, tabulated
@@ -27,8 +31,8 @@ struct Section {
 class Loft {
  public:
   Loft() = default;
-  // knots: z (mm, increasing, first 0) and the section there.
-  Loft(const std::vector<double>& z, const std::vector<Section>& sections);
+  // knots: z (mm, increasing, first 0) and the section there; exponent >= 2.
+  Loft(const std::vector<double>& z, const std::vector<Section>& sections, double exponent = 2.0);
 
   [[nodiscard]] double top() const { return top_; }
   [[nodiscard]] Section section(double z) const;  // z clamped to [0, top]
@@ -44,13 +48,16 @@ class Loft {
 
  private:
   struct Row {
-    double w, b, f, dw, db, df;
+    double w, b, f, dw, db, df, x0, dx0;
   };
+  // |(u, v)|_e and its gradient (for e = 2 the Euclidean norm).
+  [[nodiscard]] double norm_e(double u, double v) const;
   [[nodiscard]] Row row(double z) const;
   [[nodiscard]] double section_distance(double x, double y, double z) const;  // signed, in-plane
   std::vector<Row> table_;                                                    // every 1 mm from 0 to top
   double top_ = 0;
-  double slope_ = 0;  // largest |d(semi-axis)/dz|
+  double slope_ = 0;  // largest |d(semi-axis)/dz| (and of the spine's x)
+  double e_ = 2.0;
   Vec3 box_min_ = Vec3::Zero(), box_max_ = Vec3::Zero();
 };
 

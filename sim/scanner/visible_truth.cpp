@@ -7,9 +7,25 @@
 #include "sim/scanner/scan_set.hpp"
 
 namespace ovicut::sim {
+namespace {
+
+struct CellAcc {
+  Vec3 s = Vec3::Zero();
+  int n = 0;
+  double w = 0;  // area per point
+};
+
+std::uint64_t cell_key(const Vec3& p, double cell) {
+  auto q = [cell](double v) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / cell)) + (1 << 20)) & 0x1FFFFF;
+  };
+  return (q(p.x()) << 42) | (q(p.y()) << 21) | q(p.z());
+}
+
+}  // namespace
 
 Expected<VisibleTruth, std::string> visible_truth(const config::CellConfig& cfg, const CarcassModel& carcass,
-                                                  double spacing_mm) {
+                                                  double spacing_mm, double cell_mm) {
   config::CellConfig c = cfg;
   c.sim.scanner_noise_mm = 0;
   c.sim.stray_fraction = 0;
@@ -36,53 +52,64 @@ Expected<VisibleTruth, std::string> visible_truth(const config::CellConfig& cfg,
   }
   t.z_hindleg = zhi;
 
-  struct Acc {
-    Vec3 s = Vec3::Zero();
-    int n = 0;
-  };
-  std::unordered_map<std::uint64_t, Acc> vox;
-  auto key = [](const Vec3& p) {
-    auto q = [](double v) {
-      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / 2.0)) + (1 << 20)) & 0x1FFFFF;
-    };
-    return (q(p.x()) << 42) | (q(p.y()) << 21) | q(p.z());
-  };
+  // Area per point: each cell's area (exact normal) shared by its points.
+  std::unordered_map<std::uint64_t, CellAcc> cells;
+  cells.reserve(pts.size() / 4);
   for (const auto& p : pts) {
-    auto& a = vox[key(p)];
+    auto& a = cells[cell_key(p, cell_mm)];
     a.s += p;
     ++a.n;
   }
+  for (auto& [key, a] : cells) {
+    const Vec3 n = carcass.surface_normal(a.s / a.n);
+    const double l1 = std::max(1.0, n.cwiseAbs().sum());
+    a.w = cell_mm * cell_mm / l1 / a.n;
+  }
+  auto weight = [&](const Vec3& p) { return cells.at(cell_key(p, cell_mm)).w; };
+
   const double H = zhi - zlo;
   Vec3 sum = Vec3::Zero();
-  int n = 0;
-  for (const auto& [kk, a] : vox) {
-    const Vec3 m = a.s / a.n;
-    if (m.z() >= zlo + H / 3 && m.z() <= zlo + 2 * H / 3) {
-      sum += m;
-      ++n;
+  double wsum = 0;
+  for (const auto& p : pts)
+    if (p.z() >= zlo + H / 3 && p.z() <= zlo + 2 * H / 3) {
+      const double w = weight(p);
+      sum += w * p;
+      wsum += w;
     }
-  }
-  if (n == 0) return unexpected(std::string("no points in the middle third"));
-  t.centre = sum / n;
+  if (wsum <= 0) return unexpected(std::string("no points in the middle third"));
+  t.centre = sum / wsum;
   t.centre.z() = zlo + H / 2;
 
   const double r2 = cfg.cutting.centre_radius_mm * cfg.cutting.centre_radius_mm;
   t.z_neck = 1e30;
   const Mat3 Rt = carcass.frame().R.transpose();
-  double best[2] = {-1, -1};
-  for (const auto& p : pts) {
+  auto side_of = [&](const Vec3& p) {
     const Vec3 h(p.x() - t.centre.x(), p.y() - t.centre.y(), 0);
-    const double d2 = h.squaredNorm();
-    if (d2 <= r2) t.z_neck = std::min(t.z_neck, p.z());
+    return (Rt * h).y() < 0 ? 0 : 1;
+  };
+  auto dist = [&](const Vec3& p) { return std::hypot(p.x() - t.centre.x(), p.y() - t.centre.y()); };
+  std::array<double, 2> dmax{-1, -1};
+  for (const auto& p : pts) {
+    const double d = dist(p);
+    if (d * d <= r2) t.z_neck = std::min(t.z_neck, p.z());
     if (p.z() < zlo + H / 2) {
-      const int side = (Rt * h).y() < 0 ? 0 : 1;
-      if (d2 > best[side]) {
-        best[side] = d2;
-        t.foreleg_tip[static_cast<std::size_t>(side)] = p;
-      }
+      auto& m = dmax[static_cast<std::size_t>(side_of(p))];
+      m = std::max(m, d);
     }
   }
-  if (best[0] < 0 || best[1] < 0) return unexpected(std::string("a foreleg is not seen"));
+  if (dmax[0] < 0 || dmax[1] < 0) return unexpected(std::string("a foreleg is not seen"));
+  std::array<Vec3, 2> ts{Vec3::Zero(), Vec3::Zero()};
+  std::array<double, 2> tw{0, 0};
+  for (const auto& p : pts) {
+    if (p.z() >= zlo + H / 2) continue;
+    const auto s = static_cast<std::size_t>(side_of(p));
+    if (dist(p) < dmax[s] - kTruthTipBandMm) continue;
+    const double w = weight(p);
+    ts[s] += w * p;
+    tw[s] += w;
+  }
+  for (std::size_t s = 0; s < 2; ++s) t.foreleg_tip[s] = ts[s] / tw[s];
+  if (t.foreleg_tip[0].y() > t.foreleg_tip[1].y()) std::swap(t.foreleg_tip[0], t.foreleg_tip[1]);
   t.z_foreleg = 0.5 * (t.foreleg_tip[0].z() + t.foreleg_tip[1].z());
   const double z4 = t.z_foreleg + 0.5 * (t.z_hindleg - t.z_foreleg);
   double ylo = 1e30, yhi = -1e30;

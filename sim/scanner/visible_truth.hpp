@@ -1,16 +1,23 @@
 #pragma once
-// The landmarks measured by the spec's definitions (cutting-scheme.md) on
-// what the configured scans actually see of a carcass, free of noise, strays
-// and holes, at a fine point spacing: the check that CarcassModel::truth()
-// (computed from the shape) is what a perfect planner would find.
-//   - points of all scans merged in {O2}, averaged per 2 mm voxel;
-//   - centre line through the centroid of the voxels in the middle third of
-//     the height (between the lowest and highest point);
-//   - z_neck: lowest point within cutting.centre_radius_mm of it;
-//   - foreleg tips: on each side of the centre line (the carcass's own y,
-//     turned by its yaw), the point below mid height farthest from it;
-//   - z_hindleg: highest point; body width: y-extent of the points within
-//     cutting.slab_mm of cut 4's height (ratio 0.5).
+// The landmarks by the spec's definitions (cutting-scheme.md) on what the
+// configured scans actually see of a carcass, free of noise, strays and
+// holes, at a fine point spacing: the truth the planner is measured
+// against. It shares no code with the planner (algo/plan, algo/cloud):
+//   - every scan rendered noise-free at spacing_mm, merged in {O2};
+//   - area: the points are grouped in cells of cell_mm; a cell stands for
+//     cell_mm^2 / L1(n) of surface (the mean area of a plane of unit normal n
+//     inside a cube of that edge), with n the model's exact outward normal at
+//     the cell's centroid, shared equally by the cell's points; so each patch
+//     counts once by its area however many scans saw it;
+//   - centre line: the area-weighted centroid (x, y) of the points in the
+//     middle third of the height (between the lowest and the highest point);
+//   - z_neck: the lowest point within cutting.centre_radius_mm of it;
+//   - foreleg tips: on each side (the carcass's own y, turned by its yaw),
+//     below half the height, the largest horizontal distance d_max from the
+//     centre line, then the area-weighted centroid of the points with
+//     d >= d_max - 5 mm;
+//   - z_hindleg: the highest point; body width: y-extent of the points
+//     within cutting.slab_mm of cut 4's height (ratio 0.5).
 // Slow (seconds): for tests, not the cycle.
 #include <cstddef>
 #include <string>
@@ -26,7 +33,9 @@ struct VisibleTruth {
   std::size_t points = 0;  // merged points rendered
 };
 
+inline constexpr double kTruthTipBandMm = 5.0;
+
 Expected<VisibleTruth, std::string> visible_truth(const config::CellConfig& cfg, const CarcassModel& carcass,
-                                                  double spacing_mm = 1.0);
+                                                  double spacing_mm = 1.25, double cell_mm = 3.0);
 
 }  // namespace ovicut::sim

@@ -30,3 +30,17 @@ ovicut_test(plan_cli_test
   LABELS sim)
 target_compile_definitions(plan_cli_test PRIVATE OVICUT_BINARY="$<TARGET_FILE:ovicut>")
 add_dependencies(plan_cli_test ovicut)
+
+# Accuracy against the spec's truth: both shape families at 0.1 and 0.3 mm
+# noise, a few fixed seeds (the full run: docs/planning.md).
+ovicut_test(plan_accuracy_test
+  SOURCES plan_accuracy_test.cpp
+  LINKS ovicut_app ovicut_sim
+  LABELS sim)
+
+# Metamorphic relations (no truth needed): moved cloud, half the points,
+# reversed scan order, strays and holes away from the landmarks.
+ovicut_test(plan_metamorphic_test
+  SOURCES plan_metamorphic_test.cpp
+  LINKS ovicut_app ovicut_sim
+  LABELS sim)

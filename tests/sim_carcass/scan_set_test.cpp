@@ -118,7 +118,7 @@ TEST(ScanSet, TruthMatchesTheVisibleSurface) {
   for (int s = 1; s <= test::cases(4); ++s) {
     SCOPED_TRACE("seed " + std::to_string(s));
     const auto m = CarcassModel::random(static_cast<std::uint64_t>(s));
-    auto v = visible_truth(cfg, m, 1.0);
+    auto v = visible_truth(cfg, m);
     ASSERT_TRUE(v) << v.error();
     const auto& a = m.truth();
     const auto& b = v->truth;

@@ -1,5 +1,6 @@
 #include "app/core/plan_files/plan_json.hpp"
 
+#include <array>
 #include <cstdio>
 
 namespace ovicut::app {
@@ -63,7 +64,18 @@ std::string plan_json_text(const plan::Plan& plan, double plan_time_ms) {
   num(s, "body_width_cut4", L.body_width_cut4);
   s += ", ";
   num(s, "facing_deg", L.facing_deg, "%.2f");
-  s += "},\n  \"order\": [";
+  // landmarks.support: the points each landmark rests on and their spread
+  s += ",\n    \"support\": {";
+  static constexpr std::array<const char*, 5> kSupport{"centre", "z_neck", "foreleg_tip_low_y", "foreleg_tip_high_y",
+                                                       "z_hindleg"};
+  for (std::size_t k = 0; k < kSupport.size(); ++k) {
+    s += k ? ", \"" : "\"";
+    s += kSupport[k];
+    s += "\": {\"points\": " + std::to_string(L.support[k].points) + ", ";
+    num(s, "spread_mm", L.support[k].spread_mm, "%.2f");
+    s += "}";
+  }
+  s += "}},\n  \"order\": [";
   for (std::size_t i = 0; i < plan.order.size(); ++i) s += (i ? ", " : "") + std::to_string(plan.order[i]);
   s += "],\n  \"cuts\": [\n";
   for (std::size_t c = 0; c < plan.cuts.size(); ++c) {

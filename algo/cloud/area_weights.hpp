@@ -1,0 +1,55 @@
+#pragma once
+// The surface area each point of a voxel-downsampled cloud stands for, so
+// that sums over the cloud are integrals over the surface, each patch
+// counted once (cutting-scheme.md: the centre line is the area-weighted
+// centroid of the visible surface).
+//
+// A voxel grid already counts a patch once however many scans saw it, but
+// not by its area: a plane of area A with unit normal n crosses on average
+// A (|nx| + |ny| + |nz|) / h^2 voxels of edge h, so a flank at 45 deg to the
+// grid counts 1.41x, a patch at 55 deg to all three axes 1.73x, a patch
+// facing an axis 1x. The weight of a voxel centroid is h^2 / L1(n), with n
+// the plane fitted (covariance, smallest eigenvector) to the centroids of the
+// coarse cell (cell_mm, default 4 voxels) that holds it; a cell too sparse
+// or too round for a plane gets the mean over orientations, h^2 / 1.5.
+//
+// Memory is reserved once (reserve); build() allocates nothing.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "algo/cloud/point_cloud.hpp"
+
+namespace ovicut::cloud {
+
+class AreaWeights {
+ public:
+  // Up to max_cells coarse cells (points falling into further cells get the
+  // mean weight).
+  void reserve(std::size_t max_cells, float voxel_mm, float cell_mm);
+  void build(std::span<const Point> pts);
+  // Area in mm^2 that the point p (one of the built points) stands for.
+  [[nodiscard]] float weight(const Point& p) const;
+  [[nodiscard]] float mean_weight() const { return voxel_ * voxel_ / 1.5f; }
+
+ private:
+  struct Cell {
+    std::uint64_t key = 0;
+    Eigen::Vector3f o = Eigen::Vector3f::Zero();  // first point: sums are relative to it
+    Eigen::Vector3f s = Eigen::Vector3f::Zero();
+    Eigen::Matrix<float, 6, 1> ss = Eigen::Matrix<float, 6, 1>::Zero();
+    std::uint32_t n = 0;
+    float w = 0;
+  };
+  [[nodiscard]] std::uint64_t key_of(const Point& p) const;
+  [[nodiscard]] std::uint32_t find(std::uint64_t key) const;  // index + 1, or 0
+  std::uint32_t find_or_add(std::uint64_t key, const Point& p);
+
+  float voxel_ = 2, inv_cell_ = 0.125f;
+  std::size_t max_cells_ = 0;
+  std::vector<Cell> cells_;
+  std::vector<std::uint32_t> table_;  // cell index + 1; 0 = empty; size a power of two
+};
+
+}  // namespace ovicut::cloud
