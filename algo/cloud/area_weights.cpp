@@ -67,7 +67,8 @@ void AreaWeights::build(std::span<const Point> pts) {
   }
   const float cell = 1.0f / inv_cell_, H2 = cell * cell;
   for (Cell& c : cells_) {
-    c.w = mean_weight();
+    // A cell too sparse or too round for a plane: the mean over orientations.
+    c.w = H2 / 1.5f / static_cast<float>(std::max<std::uint32_t>(c.n, 1));
     if (c.n < kMinPlanePoints) continue;
     const float inv = 1.0f / static_cast<float>(c.n);
     const Eigen::Vector3f m = c.s * inv;

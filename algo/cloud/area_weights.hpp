@@ -7,11 +7,14 @@
 // A voxel grid already counts a patch once however many scans saw it, but
 // not by its area: a plane of area A with unit normal n crosses on average
 // A (|nx| + |ny| + |nz|) / h^2 voxels of edge h, so a flank at 45 deg to the
-// grid counts 1.41x, a patch at 55 deg to all three axes 1.73x, a patch
-// facing an axis 1x. The weight of a voxel centroid is h^2 / L1(n), with n
-// the plane fitted (covariance, smallest eigenvector) to the centroids of the
-// coarse cell (cell_mm, default 4 voxels) that holds it; a cell too sparse
-// or too round for a plane gets the mean over orientations, h^2 / 1.5.
+// grid counts 1.41x, a patch facing an axis 1x; and where the scans sample
+// the surface sparsely (grazing flanks) voxels are missed altogether. So the
+// area is taken per coarse cell (cell_mm, 8 mm): a plane crossing a cube of
+// edge H has on average the area H^2 / L1(n) inside it, with n the plane
+// fitted (covariance, smallest eigenvector) to the cell's voxel centroids;
+// the cell's points share that area equally, however many there are. A
+// cell too sparse (< 6 points) or too round for a plane gets the mean over
+// orientations, H^2 / 1.5.
 //
 // Memory is reserved once (reserve); build() allocates nothing.
 #include <cstddef>

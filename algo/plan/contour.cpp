@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
+
 #include "algo/plan/resample.hpp"
 
 namespace ovicut::plan {
@@ -55,6 +57,61 @@ void ContourTracer::dijkstra(std::size_t src, const std::vector<std::uint32_t>& 
   }
 }
 
+// end: the chain's end point; inner: a point two nodes in. Moves end out
+// along (end - inner) to the farthest slab point within 1.5 cells of it.
+void ContourTracer::extend_end(std::span<const cloud::Point> slab, Eigen::Vector2d& end, const Eigen::Vector2d& inner,
+                               double node_mm) {
+  Eigen::Vector2d t = end - inner;
+  if (t.norm() < 1e-9) return;
+  t.normalize();
+  const double r2 = 2.25 * node_mm * node_mm;
+  double far = 0;
+  Eigen::Vector2d side = Eigen::Vector2d::Zero();
+  double nside = 0;
+  for (const auto& p : slab) {
+    const Eigen::Vector2d d = p.head<2>().cast<double>() - end;
+    if (d.squaredNorm() > r2) continue;
+    far = std::max(far, d.dot(t));
+    side += d - d.dot(t) * t;
+    nside += 1;
+  }
+  if (far > 0) end += far * t + (nside > 0 ? Eigen::Vector2d(side / nside) : Eigen::Vector2d::Zero());
+}
+
+void ContourTracer::onto_plane(double z0, double node_mm) {
+  constexpr double kMinHorizontalNormal = 0.2;  // a surface within ~12 deg of horizontal: no steepest direction
+  const double r2 = 2.25 * node_mm * node_mm;   // the cell and its 8 neighbours
+  const double max_move = 2.0 * node_mm;
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();
+    Eigen::Matrix<double, 6, 1> ss = Eigen::Matrix<double, 6, 1>::Zero();
+    double n = 0;
+    for (const Node& o : nodes_)
+      if ((o.xy - nodes_[i].xy).squaredNorm() <= r2) s += o.s, ss += o.ss, n += o.n;
+    cost_[i] = 0;  // scratch (cost_, len_): the move in x and y, applied below
+    len_[i] = 0;
+    if (n < 6) continue;
+    const Eigen::Vector3d m = s / n;
+    Eigen::Matrix3d C;
+    C << ss(0) / n - m.x() * m.x(), ss(1) / n - m.x() * m.y(), ss(2) / n - m.x() * m.z(), 0, ss(3) / n - m.y() * m.y(),
+        ss(4) / n - m.y() * m.z(), 0, 0, ss(5) / n - m.z() * m.z();
+    C(1, 0) = C(0, 1);
+    C(2, 0) = C(0, 2);
+    C(2, 1) = C(1, 2);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(C);
+    const Eigen::Vector3d nrm = es.eigenvectors().col(0);
+    const double nh = nrm.head<2>().norm();
+    if (nh < kMinHorizontalNormal || !nrm.allFinite()) continue;
+    // own mean height; move in the tangent plane until z = z0
+    const double dz = z0 - (nodes_[i].s.z() / nodes_[i].n + origin_.z());
+    const double a = std::clamp(-dz * nrm.z() / nh, -max_move, max_move);
+    cost_[i] = a * nrm.x() / nh;
+    len_[i] = a * nrm.y() / nh;
+  }
+  for (std::size_t i = 0; i < nodes_.size(); ++i) nodes_[i].xy += Eigen::Vector2d(cost_[i], len_[i]);
+}
+
 ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const ContourParams& prm,
                                    std::vector<ContourPoint>& out, int& parts) {
   out.clear();
@@ -70,18 +127,25 @@ ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const Con
     keys_.push_back({(cx << 22) | cy, static_cast<std::uint32_t>(i)});
   }
   std::sort(keys_.begin(), keys_.end(), [](const Key& a, const Key& b) { return a.key < b.key; });
+  if (!slab.empty()) origin_ = slab[0].cast<double>();
   for (std::size_t i = 0; i < keys_.size();) {
     std::size_t j = i;
-    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    Node nd{Eigen::Vector2d::Zero(), -1};
     while (j < keys_.size() && keys_[j].key == keys_[i].key) {
-      sum += slab[keys_[j].idx].head<2>().cast<double>();
+      const Eigen::Vector3d q = slab[keys_[j].idx].cast<double>() - origin_;
+      nd.s += q;
+      nd.ss += Eigen::Matrix<double, 6, 1>(q.x() * q.x(), q.x() * q.y(), q.x() * q.z(), q.y() * q.y(), q.y() * q.z(),
+                                           q.z() * q.z());
       ++j;
     }
+    nd.n = static_cast<double>(j - i);
+    nd.xy = (nd.s / nd.n).head<2>() + origin_.head<2>();
     if (nodes_.size() == nodes_.capacity()) return ContourStatus::Full;
-    nodes_.push_back({sum / static_cast<double>(j - i), -1});
+    nodes_.push_back(nd);
     i = j;
   }
   if (nodes_.empty()) return ContourStatus::NoPath;
+  onto_plane(prm.z0, prm.node_mm);
   // 2. components (flood fill, links shorter than the gap).
   const double gap2 = prm.part_gap_mm * prm.part_gap_mm;
   int ncomp = 0;
@@ -137,6 +201,14 @@ ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const Con
         } else {
           rs.push_back((nodes_[chain_[i - 1]].xy + nodes_[chain_[i]].xy + nodes_[chain_[i + 1]].xy) / 3.0);
         }
+      }
+      // The ends of the visible curve, not of its end cells: each end moved
+      // out along the chain to the farthest slab point near it (a cell's
+      // mean lies up to half a cell inside the curve's end, and where with
+      // the cell grid).
+      if (rs.size() >= 3) {
+        extend_end(slab, rs[0], rs[std::min<std::size_t>(2, rs.size() - 1)], prm.node_mm);
+        extend_end(slab, rs[rs.size() - 1], rs[rs.size() - 1 - std::min<std::size_t>(2, rs.size() - 1)], prm.node_mm);
       }
       double piece_len = 0;
       for (std::size_t i = 1; i < rs.size(); ++i) piece_len += (rs[i] - rs[i - 1]).norm();

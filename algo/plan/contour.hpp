@@ -5,6 +5,13 @@
 // 1. The slab points (|z - z0| <= slab_mm) are binned into 2-D cells of
 //    node_mm; each occupied cell becomes a node at the mean (x, y) of its
 //    points. This thins the slab's thickness to one node per cell.
+// 1b. Where the surface is sloped (the top of the trunk, the crotch), the
+//    slab's points of a cell lie up to slab_mm above or below the plane, and
+//    so does their mean: each node is moved along the steepest direction of
+//    the plane fitted to the points of its cell and its neighbours to where
+//    that plane meets z = z0 (by at most slab_mm along it), so the path lies
+//    on the surface and not on the slab's mean. Vertical walls are left as
+//    they are (the move is zero there).
 // 2. Nodes closer than part_gap_mm are linked. Connected components are the
 //    separate parts (the two hind legs at cut 7); only a gap longer than
 //    part_gap_mm separates parts.
@@ -68,7 +75,16 @@ class ContourTracer {
   struct Node {
     Eigen::Vector2d xy;
     int comp;
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();                           // sum of the points (relative to origin_)
+    Eigen::Matrix<double, 6, 1> ss = Eigen::Matrix<double, 6, 1>::Zero();  // their second moments
+    double n = 0;
   };
+  // Moves each node's (x, y) to where its surface meets the plane z = z0
+  // (step 1b in the file comment).
+  void onto_plane(double z0, double node_mm);
+  static void extend_end(std::span<const cloud::Point> slab, Eigen::Vector2d& end, const Eigen::Vector2d& inner,
+                         double node_mm);
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   struct Key {
     std::int64_t key;
     std::uint32_t idx;

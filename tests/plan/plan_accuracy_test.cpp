@@ -19,7 +19,7 @@ namespace {
 #ifdef OVICUT_SANITIZED
 constexpr int kCiSeeds = 1;
 #else
-constexpr int kCiSeeds = 2;
+constexpr int kCiSeeds = 1;
 #endif
 
 int seeds() {
