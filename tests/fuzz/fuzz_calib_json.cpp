@@ -19,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   const auto r = ovicut::app::parse_calib_json(text, "fuzz.json");
   if (!r) {
-    if (r.error().rfind("fuzz.json", 0) != 0) std::abort();
+    if (r.error().what.rfind("fuzz.json", 0) != 0) std::abort();
     return 0;
   }
   if (!rigid(r->X) || !rigid(r->Y)) std::abort();
