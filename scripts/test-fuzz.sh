@@ -28,7 +28,7 @@ for t in "${targets[@]}"; do
   work=build/fuzz/corpus/$t findings=build/fuzz/findings/$t log=build/fuzz/$t.log
   mkdir -p "$work" "$findings"
   # New inputs go to the work folder, never into the checked-in seeds.
-  if ! "$bin/$t" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=1024 -max_len=16384 \
+  if ! "$bin/$t" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=1024 -max_len=32768 \
       -print_final_stats=1 -artifact_prefix="$findings/" "$work" "tests/fuzz/corpus/$t" >"$log" 2>&1; then
     failed+=("$t")
   fi
