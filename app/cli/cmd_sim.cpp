@@ -76,11 +76,8 @@ CalibSummary run_calibration_mode(const config::CellConfig& cfg, const SimRunOpt
   ro.recover_from_journal = false;
   c.file = (base.out_dir.empty() ? std::string(".") : base.out_dir) + "/calib.json";
   ro.calibration_file = c.file;
-  // --hmi: the web page is the operator; the run lasts until SIGINT/SIGTERM.
-  auto hmi = start_sim_hmi(cfg, o, ro);
   SimCell sim(cfg, ro);
   const SimRunResult r = sim.run();
-  if (hmi) hmi->stop();
   c.interlock_violations = r.interlock_violations;
   const app::Cell& cell = sim.cell();
   if (cell.calibrations_done() == 0) {
@@ -224,8 +221,11 @@ int run_sim(const config::CellConfig& cfg, const SimOptions& o) {
     }
     ro.calibration = SimRunOptions::Calibration{calib.result.X, calib.result.Y};
   }
+  // --hmi: the web page is the operator; the run lasts until SIGINT/SIGTERM.
+  auto hmi = start_sim_hmi(cfg, o, ro);
   SimCell sim(cfg, ro);
   const SimRunResult r = sim.run();
+  if (hmi) hmi->stop();
   // Summary.
   std::map<std::string, int> alarm_counts;
   double sum = 0, mx = 0;

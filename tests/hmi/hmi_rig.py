@@ -20,7 +20,13 @@ def free_port():
 
 def fast_config(source_dir, path):
     text = open(os.path.join(source_dir, "config", "cell.sim.toml")).read()
-    for old, new in (("hold_s = 2.0", "hold_s = 0.1"), ("steriliser_dwell_s = 8.0", "steriliser_dwell_s = 0.5")):
+    # A carcass in about 26 s of real time instead of 100: robots 4 to 8 times
+    # faster than their models, a short scan hold and steriliser dwell.
+    for old, new in (("hold_s = 2.0", "hold_s = 0.1"), ("steriliser_dwell_s = 8.0", "steriliser_dwell_s = 0.5"),
+                     ("robot_speed_deg_s = 90.0", "robot_speed_deg_s = 720.0"),
+                     ("\nspeed_mm_s = 250\n", "\nspeed_mm_s = 2000\n"), ("\nspeed_mm_s = 500\n", "\nspeed_mm_s = 2000\n"),
+                     ("joint_speed_deg_s = [180, 180, 185, 385, 400, 460]",
+                      "joint_speed_deg_s = [720, 720, 720, 900, 900, 900]")):
         assert old in text, old
         text = text.replace(old, new)
     with open(path, "w") as f:
