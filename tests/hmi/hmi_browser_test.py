@@ -33,6 +33,9 @@ def browser():
 
 def run(cell, d, shot):
     d.set_page_load_timeout(15)
+    # The panel's screen: a 1280x800 viewport, whatever the window decorations.
+    d.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                      {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": False})
     d.get(cell.url())
     wait = WebDriverWait(d, 20, poll_frequency=0.05)
     text = lambda i: d.find_element(By.ID, i).text
@@ -68,8 +71,8 @@ def run(cell, d, shot):
     li = d.find_element(By.CSS_SELECTOR, '#alarms li[data-code="SCAN_FAILED"]')
     check("scan" in li.text.lower(), "with its operator text and time: " + li.text.replace("\n", " | "))
     li.find_element(By.CSS_SELECTOR, "button.ack").click()
-    wait.until(lambda _: "acked" in d.find_element(By.CSS_SELECTOR, '#alarms li[data-code="SCAN_FAILED"]')
-               .get_attribute("class"))
+    acked = '#alarms li.acked[data-code="SCAN_FAILED"]'
+    wait.until(lambda _: d.find_elements(By.CSS_SELECTOR, acked))
     check("acknowledged (hmi 127.0.0.1:" in text("alarms"), "acknowledged, by whom")
     d.save_screenshot(shot)  # an alarm on the board: the most telling picture
     wait.until(lambda _: button("Unhold").is_enabled())

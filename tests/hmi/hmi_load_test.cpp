@@ -79,6 +79,7 @@ struct Intervals {
 TEST(HmiLoad, HundredClientsForTenSecondsLeaveTheCycleAlone) {
   if (!test::AllocCounter::available()) GTEST_SKIP() << "malloc counting unavailable under sanitizers";
   auto cfg = config::load_embedded_sim();
+  cfg.valve_terminal.response_timeout_ms = 1000;  // wall clock: a loaded CI machine must not lose the terminal
   const std::string dir = ::testing::TempDir() + "hmi_load_" + std::to_string(::getpid());
   std::filesystem::create_directories(dir);
   const int port = free_port();

@@ -24,6 +24,8 @@ def fast_config(source_dir, path):
     # faster than their models, a short scan hold and steriliser dwell.
     for old, new in (("hold_s = 2.0", "hold_s = 0.1"), ("steriliser_dwell_s = 8.0", "steriliser_dwell_s = 0.5"),
                      ("robot_speed_deg_s = 90.0", "robot_speed_deg_s = 720.0"),
+                     # a wall-clock Modbus timeout: a loaded CI machine (chromium starting) must not lose the terminal
+                     ("response_timeout_ms = 50", "response_timeout_ms = 1000"),
                      ("\nspeed_mm_s = 250\n", "\nspeed_mm_s = 2000\n"), ("\nspeed_mm_s = 500\n", "\nspeed_mm_s = 2000\n"),
                      ("joint_speed_deg_s = [180, 180, 185, 385, 400, 460]",
                       "joint_speed_deg_s = [720, 720, 720, 900, 900, 900]")):

@@ -4,6 +4,7 @@
 const $ = (id) => document.getElementById(id);
 let token = sessionStorage.getItem('ovicut-token') || '';
 let view = null;
+let alarmSig = '';
 
 function fmtTime(ms) {
   const d = new Date(ms);
@@ -53,6 +54,11 @@ function render() {
   $('rate').textContent = view.carcasses_per_hour > 0 ? view.carcasses_per_hour.toFixed(1) : '—';
   $('cycle').textContent = s.last_cycle_time_s > 0 ? s.last_cycle_time_s.toFixed(1) + ' s' : '—';
   for (const k of Object.keys(view.health)) $('h-' + k).className = view.health[k] ? 'ok' : '';
+  // Rebuilt only when the board changes: a button replaced under a gloved
+  // finger would lose the press.
+  const sig = JSON.stringify([view.alarms, view.read_only, !!token]);
+  if (sig === alarmSig) return;
+  alarmSig = sig;
   const ul = $('alarms');
   ul.replaceChildren();
   if (view.alarms.length === 0) {
@@ -125,6 +131,8 @@ $('login-form').addEventListener('submit', (e) => {
 });
 $('logout').addEventListener('click', () => { token = ''; sessionStorage.removeItem('ovicut-token'); setLogin(); });
 document.querySelectorAll('#buttons button').forEach((b) => b.addEventListener('click', () => command(b.dataset.cmd)));
+$('plan').addEventListener('load', () => { $('plan').hidden = false; });
+$('plan').addEventListener('error', () => { $('plan').hidden = true; });
 setLogin();
 connect();
 refreshSide();
