@@ -37,11 +37,18 @@ def run(cell, d, shot):
     d.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
                       {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": False})
     d.get(cell.url())
-    wait = WebDriverWait(d, 20, poll_frequency=0.05)
+    wait = WebDriverWait(d, 30, poll_frequency=0.05)
     text = lambda i: d.find_element(By.ID, i).text
     button = lambda c: d.find_element(By.CSS_SELECTOR, f'#buttons button[data-cmd="{c}"]')
     wait.until(lambda _: text("state") == "Stopped")
     check(True, "the page shows the cell Stopped")
+    # Every phase and state the page shows, recorded in the page (polling
+    # over WebDriver on a loaded machine would miss short ones).
+    d.execute_script("""
+      window.seen = {phase: [], state: []};
+      for (const id of ['phase', 'state'])
+        new MutationObserver(() => window.seen[id].push(document.getElementById(id).textContent))
+          .observe(document.getElementById(id), {childList: true, characterData: true, subtree: true});""")
     check(not button("Reset").is_enabled() and not button("Start").is_enabled(), "buttons greyed out without login")
     d.execute_script("command('Start')")
     wait.until(lambda _: "refused" in text("message"))
@@ -57,9 +64,8 @@ def run(cell, d, shot):
     wait.until(lambda _: button("Start").is_enabled())
     button("Start").click()
     check(True, "Start with login works")
-    wait.until(lambda _: text("state") == "Execute")
     phases = set()
-    long_wait = WebDriverWait(d, 40, poll_frequency=0.05)
+    long_wait = WebDriverWait(d, 60, poll_frequency=0.05)
 
     def alarm_shown(_):
         phases.add(text("phase"))
@@ -83,7 +89,13 @@ def run(cell, d, shot):
         return text("completed") == "1"
 
     long_wait.until(completed)
-    check(len(phases - {"—"}) >= 4, f"the carcass went through its phases: {sorted(phases)}")
+    phases |= set(d.execute_script("return window.seen.phase"))
+    states = []
+    for x in d.execute_script("return window.seen.state"):
+        if not states or states[-1] != x:
+            states.append(x)
+    check(len(phases - {"—"}) >= 5, f"the carcass went through its phases: {sorted(phases)}")
+    check({"Idle", "Execute", "Held"} <= set(states), f"and the page through the states: {states}")
     check(text("alarms") == "none", "the alarm cleared by Unhold")
     time.sleep(0.5)
     d.find_element(By.ID, "plan").get_attribute("src")
