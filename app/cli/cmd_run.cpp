@@ -151,6 +151,7 @@ int run_run(const config::CellConfig& cfg, const RunOptions& o) {
   if (!control.start(&err)) throw EnvironmentError("ovicut run: control socket: " + err);
   auto hmi = hmi::HmiSession::start_for_run(cfg, o.hmi, status, &err);  // the web page (docs/hmi.md), or none
   if (!hmi && !err.empty()) throw EnvironmentError("ovicut run: hmi: " + err);
+  if (hmi) std::fprintf(stderr, "ovicut run: %s\n", hmi->banner().c_str());
   if (!vt.start_thread()) throw EnvironmentError("ovicut run: cannot start the valve terminal's I/O thread");
   app::WatchdogFeeder watchdog(app::watchdog_period() / 2);
   if (app::watchdog_period().count() > 0) watchdog.start();
