@@ -66,6 +66,7 @@ inline std::string run_config_text(const std::string& dir, const RunRigPorts& p)
   t = set_key(t, "paths", "status", quoted(dir + "/ovicut.status"));
   t = set_key(t, "paths", "control_socket", quoted(dir + "/ovicut.sock"));
   t = set_key(t, "paths", "output_dir", quoted(dir + "/out"));
+  t = set_key(t, "hmi", "listen", quoted(""));  // no web page: parallel runs would fight over one port
   return t;
 }
 
