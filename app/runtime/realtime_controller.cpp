@@ -124,6 +124,7 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
   // token file throws config::ConfigError (exit 2).
   auto hmi = hmi::HmiSession::start_for_run(cfg, o.hmi_listen, status, &err);
   if (!hmi && !err.empty()) throw StartupError("ovicut run: hmi: " + err);
+  if (hmi) std::fprintf(stderr, "ovicut run: %s\n", hmi->banner().c_str());
   if (!vt.start_thread()) throw StartupError("ovicut run: cannot start the valve terminal's I/O thread");
   WatchdogFeeder watchdog(watchdog_period() / 2);
   if (watchdog_period().count() > 0) watchdog.start();

@@ -45,8 +45,11 @@ void check_plan(const config::CellConfig& cfg, const sim::CarcassModel& carcass,
   // 120 deg from +x, more than the scans see; the cloud's lies ~10 mm toward the back.
   EXPECT_NEAR(L.centre.x(), t.centre.x(), 20.0);
   EXPECT_NEAR(L.centre.y(), t.centre.y(), 8.0);
+  // Each tip against the model's analytic tip, which assumes the whole end
+  // cap is seen; the spec defines the tip on the visible surface, and
+  // plan_accuracy_test checks it there (to 1 mm). Here: 4 mm.
   for (int s = 0; s < 2; ++s) {
-    EXPECT_NEAR(L.foreleg_tip[static_cast<std::size_t>(s)].z(), t.foreleg_tip[static_cast<std::size_t>(s)].z(), 3.0)
+    EXPECT_NEAR(L.foreleg_tip[static_cast<std::size_t>(s)].z(), t.foreleg_tip[static_cast<std::size_t>(s)].z(), 4.0)
         << "tip " << s;
   }
   st.lm = std::max(

@@ -125,7 +125,11 @@ TEST(ScanSet, TruthMatchesTheVisibleSurface) {
     EXPECT_NEAR(b.z_neck, a.z_neck, 1.0);
     EXPECT_NEAR(b.z_hindleg, a.z_hindleg, 1.0);
     EXPECT_NEAR(b.z_foreleg, a.z_foreleg, 1.0);
-    for (std::size_t i = 0; i < 2; ++i) EXPECT_LT((b.foreleg_tip[i] - a.foreleg_tip[i]).norm(), 6.0);
+    // The model's analytic tip is the far point of the end sphere; the
+    // spec's tip (the visible truth) is the centroid of the visible surface
+    // within 5 mm of it, 2.5 mm inside on a fully seen cap and more where
+    // the scans see the cap from one side.
+    for (std::size_t i = 0; i < 2; ++i) EXPECT_LT((b.foreleg_tip[i] - a.foreleg_tip[i]).norm(), 8.0);
     EXPECT_NEAR(b.centre.x(), a.centre.x(), 15.0);
     EXPECT_NEAR(b.centre.y(), a.centre.y(), 5.0);
     EXPECT_NEAR(b.body_width_cut4, a.body_width_cut4, 4.0);
