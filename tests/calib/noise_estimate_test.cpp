@@ -59,7 +59,8 @@ TEST(CalibNoiseEstimate, FewFalseRejectionsOnCleanData) {
     rejected += r->outliers.size();
     total += set->measured.size();
   }
-  std::printf("clean data: %zu of %zu samples rejected (0.1 %% expected: %.1f)\n", rejected, total, 0.001 * total);
+  std::printf("clean data: %zu of %zu samples rejected (0.1 %% expected: %.1f)\n", rejected, total,
+              0.001 * static_cast<double>(total));
   EXPECT_LE(rejected, 8u);
 }
 
