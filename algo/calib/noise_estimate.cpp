@@ -92,8 +92,13 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
     }
     // 3. Inliers under the current noise estimate.
     std::size_t m = 0;
+    // No rejection during the warm-up: with a prior whose ratio is wrong, a
+    // threshold before the noise estimate has moved would cut the set at the
+    // wrong place, and the variances estimated on that truncated set would
+    // confirm the cut. Gross outliers are held down by the Huber loss.
+    const bool reject = o.reject_outliers && it >= o.warmup_iterations;
     if (it < o.mask_iterations || it == 0)
-      for (std::size_t i = 0; i < n; ++i) use[i] = !o.reject_outliers || chi2[i] <= o.outlier_chi2;
+      for (std::size_t i = 0; i < n; ++i) use[i] = !reject || chi2[i] <= o.outlier_chi2;
     for (std::size_t i = 0; i < n; ++i) m += use[i] ? 1 : 0;
     rep.inliers = m;
     rep.noise = {std::sqrt(vr), std::sqrt(vt), std::sqrt(vo)};
@@ -186,7 +191,7 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
     double change = 0;
     if (o.estimate_noise && nl.info() == Eigen::Success && Ninv.allFinite()) {
       const double q_r = q_all - q_t - q_o;
-      const double share = 0.01 * red;
+      const double share = 0.05 * red;
       const auto update = [&](double v, double q, double rk, double floor) {
         if (!(rk > 0.5)) return v;
         const double nv = std::max(v * q / rk, floor);
@@ -197,7 +202,7 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
       vt = update(vt, q_t, r_t, vt_floor);
       if (vo > 0) vo = update(vo, q_o, r_o, vr_floor);
     }
-    const bool mask_stable = it > 0 && prev == use;
+    const bool mask_stable = it > o.warmup_iterations && prev == use;
     prev = use;
     if (settled && change < 2e-3 && mask_stable) {
       rep.converged = true;

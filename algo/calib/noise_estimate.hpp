@@ -32,8 +32,9 @@ struct JointOptions {
   bool reject_outliers = true;
   double outlier_chi2 = 22.458;  // chi^2(6) quantile 0.999: 0.1 % false rejections on clean data
   double huber_chi2 = 12.592;    // chi^2(6) quantile 0.95: Huber corner, 5 % of clean samples down-weighted
-  int max_iterations = 60;
-  int mask_iterations = 25;  // after this many, the inlier set is frozen (no flip-flop at the threshold)
+  int max_iterations = 80;
+  int warmup_iterations = 6;  // no rejection before: the noise estimate moves first
+  int mask_iterations = 40;   // after this many, the inlier set is frozen (no flip-flop at the threshold)
 };
 
 struct JointReport {

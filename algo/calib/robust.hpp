@@ -28,7 +28,7 @@ struct RobustOptions {
   bool reject_outliers = true;
   double outlier_chi2 = 22.458;  // chi^2(6) quantile 0.999, under the estimated noise
   double huber_chi2 = 12.592;    // chi^2(6) quantile 0.95: the Huber loss's corner
-  int max_iterations = 60;       // joint iterations (one LM step and one variance update each)
+  int max_iterations = 80;       // joint iterations (one LM step and one variance update each)
 };
 
 CalibOutcome solve_robust(SampleSpan samples, const RobustOptions& opt);
