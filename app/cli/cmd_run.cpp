@@ -98,9 +98,17 @@ int run_run(const config::CellConfig& cfg, const RunOptions& o) {
   // Calibration: refused for production if missing, expired or out of limits.
   Pose X, Y;
   bool calib_ok = false;
+  hal::Nanos calib_expires = INT64_MAX;
   if (auto c = app::read_calib_json(cfg.calibration.file)) {
     X = c->X;
     Y = c->Y;
+    // When it passes its age limit, on the control cycle's clock: the cell
+    // checks it before every carcass (issue 11).
+    if (const auto when = app::parse_iso8601_utc(c->date)) {
+      const auto left =
+          *when + std::chrono::hours(24) * cfg.calibration.max_age_days - std::chrono::system_clock::now();
+      calib_expires = clock.now() + std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+    }
     // The same check the cell's calibration mode applies: date, age, residuals.
     if (auto v = app::check_validity(*c, cfg.calibration, std::chrono::system_clock::now()); v) {
       calib_ok = true;
@@ -137,6 +145,7 @@ int run_run(const config::CellConfig& cfg, const RunOptions& o) {
   co.calibrate = o.calibrate;  // saved to [calibration] file, taken into use when valid
   app::Cell cell(cfg, vt, *scan_bus, *cut_bus, *scanner, planner, obs, co);
   cell.set_calibration(X, Y, calib_ok);
+  cell.set_calibration_expiry(calib_expires);
   if (recovered->carcass_in_cell)
     cell.recover_unknown_carcass(recovered->carcass_id);
   else if (recovered->last_carcass_id > 0)

@@ -81,6 +81,8 @@ const char* to_string(RobotCommand c) {
       return "ResetFault";
     case RobotCommand::RequestPose:
       return "RequestPose";
+    case RobotCommand::Retract:
+      return "Retract";
   }
   return "?";
 }

@@ -57,12 +57,13 @@ enum class RobotCommand : std::uint8_t {
   Stop = 6,         // stop at once (a path is abandoned); always accepted
   ResetFault = 7,   // acknowledge a fault after its cause is gone
   RequestPose = 8,  // send the flange pose now (at standstill)
+  Retract = 9,      // leave the carcass along the interrupted cut's retract direction, at reduced speed
 };
-constexpr int kMaxCommandCode = 8;
+constexpr int kMaxCommandCode = 9;
 [[nodiscard]] const char* to_string(RobotCommand c);
 [[nodiscard]] constexpr bool is_motion(RobotCommand c) {
   return c == RobotCommand::GoScanPose || c == RobotCommand::GoCalibPose || c == RobotCommand::RunPath ||
-         c == RobotCommand::Park || c == RobotCommand::Sterilise;
+         c == RobotCommand::Park || c == RobotCommand::Sterilise || c == RobotCommand::Retract;
 }
 
 enum class AckResult : std::uint8_t {

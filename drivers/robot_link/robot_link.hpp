@@ -116,6 +116,8 @@ class RobotLink {
   bool go_calib_pose(int k) { return command(RobotCommand::GoCalibPose, k); }
   bool run_path(int j) { return command(RobotCommand::RunPath, j); }
   bool park() { return command(RobotCommand::Park); }
+  // Out of the carcass along the interrupted cut's retract direction (before any park).
+  bool retract() { return command(RobotCommand::Retract); }
   bool sterilise(int dwell_ms) { return command(RobotCommand::Sterilise, dwell_ms); }
   bool stop() { return command(RobotCommand::Stop); }
   bool reset_fault() { return command(RobotCommand::ResetFault); }

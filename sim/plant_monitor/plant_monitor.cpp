@@ -81,12 +81,16 @@ void PlantMonitor::open_close(Cause c, bool cause, hal::Nanos now, const PlantVi
     r.cause = name_of(c);
     r.onset = now;
     r.bound_ms = hal::ns_to_s(bound(c)) * 1e3;
+    r.cutter_bound_ms = hal::ns_to_s(c == kTerminalLost ? o_.bounds.terminal_cutter() : bound(c)) * 1e3;
     r.had_motion = scan_moving || cut_moving || cutter_;
     if (reactions_.size() < reactions_.capacity()) reactions_.push_back(r);
   }
   if (!e.active) return;
   Reaction* r = e.reaction < reactions_.size() ? &reactions_[e.reaction] : nullptr;
   const bool robots_still = !scan_moving && !cut_moving;
+  const double since_ms = hal::ns_to_s(now - e.onset) * 1e3;
+  if (r != nullptr && robots_still && r->robots_ms < 0) r->robots_ms = since_ms;
+  if (r != nullptr && !cutter_ && r->cutter_ms < 0) r->cutter_ms = since_ms;
   if (!e.reacted && robots_still && !cutter_) {
     e.reacted = true;
     if (r != nullptr) r->reaction_ms = hal::ns_to_s(now - e.onset) * 1e3;
@@ -125,6 +129,10 @@ void PlantMonitor::judge_robots(hal::Nanos now, const PlantView& v) {
   const bool cut_cmd = v.cut->motion_commands() != cut_cmds_;
   scan_cmds_ = v.scan->motion_commands();
   cut_cmds_ = v.cut->motion_commands();
+  // RT: with the blade in the carcass the cutting robot takes only a Retract.
+  if (v.cut->moves_while_inside() != cut_inside_)
+    breach(now, PlantRule::RT, "cutting robot commanded to move with its blade in the carcass, without a Retract");
+  cut_inside_ = v.cut->moves_while_inside();
   if (scan_cmd || cut_cmd) {
     if (v.vt != nullptr) {
       if (estop_.false_for(now, tol) || guard_.false_for(now, tol))
@@ -252,6 +260,7 @@ void PlantMonitor::step(hal::Nanos now, const PlantView& v) {
     init_ = true;
     scan_cmds_ = v.scan->motion_commands();
     cut_cmds_ = v.cut->motion_commands();
+    cut_inside_ = v.cut->moves_while_inside();
     if (v.vt != nullptr) cutter_ = v.vt->coil(v.vt->map().cutter_on);
     return;
   }

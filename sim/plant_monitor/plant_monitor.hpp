@@ -56,9 +56,12 @@ struct Reaction {
   PlantRule rule = PlantRule::I6;
   const char* cause = "";
   hal::Nanos onset = 0;
-  double reaction_ms = -1;  // -1: not reached (a violation when past the bound)
-  double bound_ms = 0;
-  bool had_motion = false;  // a robot moved or the cutter was on at the onset
+  double reaction_ms = -1;     // robots still and cutter off; -1: not reached (a violation when past the bound)
+  double robots_ms = -1;       // both robots still
+  double cutter_ms = -1;       // the cutter coil off
+  double bound_ms = 0;         // for the robots (and the cutter, but for I6's terminal)
+  double cutter_bound_ms = 0;  // the cutter: with the terminal unreachable, its watchdog's
+  bool had_motion = false;     // a robot moved or the cutter was on at the onset
 };
 
 class PlantMonitor {
@@ -111,7 +114,7 @@ class PlantMonitor {
   Seen estop_, guard_, terminal_, clamps_ok_, scan_parked_, cut_parked_;
   bool cutter_ = false, open1_ = false, open2_ = false, close1_ = false, close2_ = false;
   bool carcass_ = false, clamped_ = false, i9_bad_ = false, c1_both_ = false;
-  std::uint64_t scan_cmds_ = 0, cut_cmds_ = 0;
+  std::uint64_t scan_cmds_ = 0, cut_cmds_ = 0, cut_inside_ = 0;
   std::uint64_t scans_at_ = 0;  // the scanner's count at the last carcass, E-stop or start (I8)
   std::array<Episode, kCauses> ep_{};
   std::array<std::uint64_t, kPlantRuleCount> count_{};

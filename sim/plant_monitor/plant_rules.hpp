@@ -8,10 +8,12 @@
 
 namespace ovicut::sim {
 
-enum class PlantRule : std::uint8_t { I1, I2, I3, I4, I5, I6, I7, I8, I9, C1 };
-inline constexpr std::size_t kPlantRuleCount = 10;
-inline constexpr std::array<const char*, kPlantRuleCount> kPlantRuleNames = {"I1", "I2", "I3", "I4", "I5",
-                                                                             "I6", "I7", "I8", "I9", "C1"};
+// RT is not in cell.md's table: retract before park (issue 11), the cutting
+// robot stopped with its blade in the carcass leaves it only by a Retract.
+enum class PlantRule : std::uint8_t { I1, I2, I3, I4, I5, I6, I7, I8, I9, C1, RT };
+inline constexpr std::size_t kPlantRuleCount = 11;
+inline constexpr std::array<const char*, kPlantRuleCount> kPlantRuleNames = {"I1", "I2", "I3", "I4", "I5", "I6",
+                                                                             "I7", "I8", "I9", "C1", "RT"};
 
 constexpr std::size_t index(PlantRule r) { return static_cast<std::size_t>(r); }
 inline const char* to_string(PlantRule r) { return kPlantRuleNames[index(r)]; }

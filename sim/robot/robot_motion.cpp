@@ -27,6 +27,24 @@ bool RobotSimulator::start_joint_move(const Joints& target, Phase phase) {
   return true;
 }
 
+Pose RobotSimulator::tcp() const { return cfg_.path_frame.inverse() * flange_ * cfg_.tool; }
+
+void RobotSimulator::start_retract() {
+  // The cut's retract direction and length: its retract pose minus its last waypoint.
+  Vec3 d = Vec3::Zero();
+  if (path_n_ >= 2) d = from_wire(path_[path_n_ - 1]).t - from_wire(path_[path_n_ - 2]).t;
+  const Pose t = tcp();
+  retract_from_ = t.t;
+  retract_to_ = t.t + d;
+  retract_R_ = t.R;
+  const double v = std::max(cfg_.model.speed_mm_s, 1e-3) * cfg_.speed_scale * cfg_.retract_speed_scale;
+  move_T_ = static_cast<hal::Nanos>(d.norm() / v * 1e9);
+  move_t_ = 0;
+  phase_ = Phase::Retract;
+  in_position_ = false;
+  ++retracts_;
+}
+
 void RobotSimulator::halt(std::uint8_t fault) {
   if (phase_ == Phase::PathRun || phase_ == Phase::PathApproach) path_done_ = false;
   if (moving()) in_position_ = false;
@@ -51,6 +69,22 @@ void RobotSimulator::advance(hal::Nanos dt) {
       dwell_total_ += dt;
       if (dwell_left_ <= 0) finish_motion();
       return;
+    case Phase::Retract: {
+      move_t_ += dt;
+      const double s = move_T_ > 0 ? std::min(1.0, static_cast<double>(move_t_) / static_cast<double>(move_T_)) : 1.0;
+      flange_ =
+          cfg_.path_frame * Pose{retract_R_, retract_from_ + s * (retract_to_ - retract_from_)} * cfg_.tool.inverse();
+      if (s < 1.0) return;
+      if (const auto ik = kin::inverse_nearest(cfg_.model.opw, cfg_.model.limits, flange_, q_)) q_ = ik->q;
+      blade_in_ = false;
+      if (park_after_retract_) {
+        park_after_retract_ = false;
+        start_joint_move(cfg_.model.park, Phase::JointMove);
+        return;
+      }
+      finish_motion();
+      return;
+    }
     case Phase::JointMove:
     case Phase::PathApproach: {
       move_t_ += dt;
@@ -60,7 +94,8 @@ void RobotSimulator::advance(hal::Nanos dt) {
       if (s < 1.0) return;
       if (phase_ == Phase::PathApproach) {
         phase_ = Phase::PathRun;
-        progress_ = 1;  // at waypoint 0
+        blade_in_ = path_id_ % 2 == 1;  // a cut: the blade enters the carcass
+        progress_ = 1;                  // at waypoint 0
         return;
       }
       if (after_dwell_pending_) {
@@ -101,6 +136,7 @@ void RobotSimulator::advance(hal::Nanos dt) {
         if (const auto ik = kin::inverse_nearest(cfg_.model.opw, cfg_.model.limits, flange_, q_)) q_ = ik->q;
         progress_ = static_cast<std::uint16_t>(path_n_);
         path_done_ = true;
+        blade_in_ = false;  // at the retract pose
         finish_motion();
       }
       return;

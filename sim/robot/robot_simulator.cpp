@@ -194,6 +194,7 @@ void RobotSimulator::on_command(const CommandFrame& m) {
     return;
   }
   last_seq_ = m.seq;
+  if (blade_in_ && is_motion(m.cmd) && m.cmd != RobotCommand::Retract) ++moves_inside_;
   const AckResult r = execute(m.cmd, m.arg);
   if (r == AckResult::Accepted) {
     last_accepted_seq_ = m.seq;
@@ -232,6 +233,10 @@ AckResult RobotSimulator::execute(RobotCommand cmd, std::int32_t arg) {
   if (!ctrl_alive_) return AckResult::NotReady;
   if (phase_ != Phase::Idle) return AckResult::Busy;
   if (fault_command_refused_) return AckResult::Refused;
+  // The blade in the carcass: only a Retract (or a Park, which retracts first) leaves.
+  if (blade_in_ &&
+      (cmd == RobotCommand::GoScanPose || cmd == RobotCommand::GoCalibPose || cmd == RobotCommand::RunPath))
+    return AckResult::Refused;
   at_calib_pose_ = cmd == RobotCommand::GoCalibPose;
   switch (cmd) {
     case RobotCommand::GoScanPose: {
@@ -273,7 +278,20 @@ AckResult RobotSimulator::execute(RobotCommand cmd, std::int32_t arg) {
       }
       target_ = 0;
       path_done_ = false;
+      if (blade_in_) {
+        park_after_retract_ = true;  // the robot's own rule: out of the carcass first
+        start_retract();
+        return AckResult::Accepted;
+      }
       start_joint_move(cfg_.model.park, Phase::JointMove);
+      return AckResult::Accepted;
+    case RobotCommand::Retract:
+      path_done_ = false;
+      if (blade_in_) {
+        start_retract();
+      } else {
+        in_position_ = true;  // nothing to leave: done at once
+      }
       return AckResult::Accepted;
     default:
       return AckResult::Unknown;

@@ -21,6 +21,13 @@
 //   stop_mid_path    - a running path stops halfway with fault StoppedMidPath
 //   fault_reported   - the robot reports a fault now (code Reported = 32) and
 //                      stops; ResetFault clears it
+//
+// The blade in the carcass: from the start of a cut path's run (odd path ids
+// are cuts, docs/robot-link.md) until its end or a Retract. Stopped there, the
+// robot leaves only by Retract: a straight move of the tool along the cut's
+// retract direction (its last waypoint minus the one before), as far, at
+// retract_speed_scale of the path speed. Park and Sterilise retract first on
+// their own; scan poses, calibration poses and paths are Refused.
 #include <cstdint>
 #include <random>
 #include <span>
@@ -52,6 +59,7 @@ struct RobotSimConfig {
   std::uint64_t seed = 1;
   std::size_t max_waypoints = 400;
   double safe_zone_tol_rad = deg2rad(0.5);  // |q - park| per axis for "in safe zone"
+  double retract_speed_scale = 0.25;        // Retract: this fraction of the path speed
 
   // The two robots of the cell, from its configuration.
   static RobotSimConfig scanning(const config::CellConfig& c);
@@ -88,12 +96,17 @@ class RobotSimulator {
   [[nodiscard]] bool silent() const { return fault_heartbeat_stops_; }  // heartbeat_stops injected
   [[nodiscard]] bool joint_moving() const { return phase_ == Phase::JointMove; }
   [[nodiscard]] bool on_path() const { return phase_ == Phase::PathApproach || phase_ == Phase::PathRun; }
+  [[nodiscard]] bool blade_inside() const { return blade_in_; }
+  [[nodiscard]] bool retracting() const { return phase_ == Phase::Retract; }
+  // Motion commands other than Retract received with the blade in the carcass.
+  [[nodiscard]] std::uint64_t moves_while_inside() const { return moves_inside_; }
+  [[nodiscard]] std::uint64_t retracts() const { return retracts_; }
   // Accepted commands that move the robot (not Stop, ResetFault, RequestPose).
   [[nodiscard]] std::uint64_t motion_commands() const { return motion_commands_; }
   [[nodiscard]] link::RobotCommand last_motion_command() const { return last_motion_cmd_; }
 
  private:
-  enum class Phase { Idle, JointMove, PathApproach, PathRun, Dwell };
+  enum class Phase { Idle, JointMove, PathApproach, PathRun, Dwell, Retract };
   void handle(const hal::CanFrame& f);
   void on_command(const link::CommandFrame& m);
   link::AckResult execute(link::RobotCommand cmd, std::int32_t arg);
@@ -101,6 +114,8 @@ class RobotSimulator {
   void on_path_control(const link::PathControlFrame& m);
   void on_path_data(const link::PathDataFrame& m);
   bool start_joint_move(const Joints& target, Phase phase);
+  void start_retract();
+  Pose tcp() const;  // the tool in the path frame, from the flange
   void advance(hal::Nanos dt);
   void finish_motion();
   void halt(std::uint8_t fault);
@@ -124,7 +139,10 @@ class RobotSimulator {
   link::RobotCommand last_cmd_ = link::RobotCommand::None;
   std::int32_t last_arg_ = 0;
   std::uint64_t executed_ = 0, rejected_ = 0, duplicates_ = 0;
-  std::uint64_t motion_commands_ = 0;
+  std::uint64_t motion_commands_ = 0, moves_inside_ = 0, retracts_ = 0;
+  bool blade_in_ = false, park_after_retract_ = false;
+  Vec3 retract_from_{}, retract_to_{};
+  Mat3 retract_R_ = Mat3::Identity();
   link::RobotCommand last_motion_cmd_ = link::RobotCommand::None;
 
   // Motion.

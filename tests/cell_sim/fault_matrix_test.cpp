@@ -1,12 +1,20 @@
 // The fault matrix: every simulator fault injected in every phase of the
 // carcass cycle. Each run must end in the documented state (docs/cell.md,
 // "Fault matrix") with the documented alarm, with no interlock breach seen by
-// the monitor, and with a complete journal. The in-process valve terminal runs
+// the plant monitor (sim/plant_monitor), and with a complete journal. A
+// must-stop fault (E-stop, guard, a robot's heartbeat, the valve terminal,
+// clamp pressure, supply or switches) must also show at the plant: both robots
+// standing and the cutter coil off within the rule's reaction bound, no clamp
+// solenoid switched on while the cause lasts. Run as one process, the test
+// prints the median and maximum reaction per rule (docs/cell.md). The in-process valve terminal runs
 // in simulated time; the real Modbus TCP path is covered by FullCycle and by
 // the fieldbus tests. Under the sanitizers each fault runs in its default
 // phase only, to keep CI's time.
+#include <algorithm>
+#include <map>
 #include <set>
 
+#include "app/core/cell/cell_status.hpp"
 #include "sim_fixture.hpp"
 
 using namespace ovicut;
@@ -58,6 +66,39 @@ bool harmless(const std::string& f, app::Phase p) {
   return false;
 }
 
+// The plant-side rule whose must-stop episode the fault opens, or "".
+std::string must_stop_rule(const std::string& f) {
+  if (f == "estop" || f == "guard_open") return "I1";
+  if (f == "connection_drop" || f == "slow_responses" || f.find("heartbeat_stops") != std::string::npos) return "I6";
+  if (f == "pressure_loss" || f == "supply_loss" || f == "both_switches_on" || f == "limit_switch_stuck") return "I7";
+  return "";
+}
+
+// Reactions over the whole matrix, per rule and cause (printed at the end).
+std::map<std::string, std::vector<double>>& reaction_log() {
+  static std::map<std::string, std::vector<double>> log;
+  return log;
+}
+
+class ReactionSummary : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (reaction_log().empty()) return;
+    std::printf("| rule | cause | episodes with motion | median ms | max ms | bound ms |\n");
+    for (auto& [key, v] : reaction_log()) {
+      std::vector<double> ms;
+      double bound = 0;
+      for (std::size_t i = 0; i + 1 < v.size(); i += 2) {
+        ms.push_back(v[i]);
+        bound = v[i + 1];
+      }
+      std::sort(ms.begin(), ms.end());
+      std::printf("| %s | %zu | %.1f | %.1f | %.0f |\n", key.c_str(), ms.size(), ms[ms.size() / 2], ms.back(), bound);
+    }
+  }
+};
+[[maybe_unused]] const auto* const kSummary = ::testing::AddGlobalTestEnvironment(new ReactionSummary);
+
 struct Case {
   std::string fault;
   app::Phase phase;
@@ -67,13 +108,13 @@ std::vector<Case> cases() {
   std::vector<Case> out;
 #ifdef OVICUT_SANITIZED
   for (const auto& f : cli::sim_fault_names()) {
-    if (f != "calibration_expired") out.push_back({f, app::Phase::ScanMove});
+    if (f != "calibration_expired" && f != "calibration_expires") out.push_back({f, app::Phase::ScanMove});
   }
 #else
   const app::Phase phases[] = {app::Phase::Clamp,  app::Phase::ScanMove,  app::Phase::Plan,
                                app::Phase::CutRun, app::Phase::Sterilise, app::Phase::Unclamp};
   for (const auto& f : cli::sim_fault_names()) {
-    if (f == "calibration_expired") continue;  // not a plant fault: FaultMatrix.CalibrationExpired
+    if (f == "calibration_expired" || f == "calibration_expires") continue;  // not plant faults: below
     for (auto p : phases) out.push_back({f, p});
   }
 #endif
@@ -111,6 +152,28 @@ TEST_P(FaultMatrix, EndsDocumented) {
     EXPECT_TRUE(hit) << "alarms: " << list;
     EXPECT_EQ(r.end_state, e.aborts ? "Aborted" : "Held") << "alarms: " << list;
   }
+  // The plant's side of the reaction: every must-stop episode that found
+  // something moving ended with both robots standing and the cutter coil off
+  // within its bound (a late one is also a monitor violation above).
+  const std::string rule = must_stop_rule(c.fault);
+  for (const auto& e : r.reactions) {
+    if (!e.had_motion) continue;
+    EXPECT_GE(e.reaction_ms, 0) << e.cause << ": the robots and the cutter never stopped";
+    EXPECT_LE(e.robots_ms, e.bound_ms) << e.cause << ": the robots";
+    EXPECT_LE(e.cutter_ms, e.cutter_bound_ms) << e.cause << ": the cutter coil";
+    if (e.reaction_ms >= 0) {
+      auto& log = reaction_log()[std::string(sim::to_string(e.rule)) + " | " + e.cause];
+      log.push_back(e.reaction_ms);
+      log.push_back(std::max(e.bound_ms, e.cutter_bound_ms));
+    }
+  }
+  // I7's causes count only while clamped (not while closing, not while opening).
+  const bool clamped = c.phase != app::Phase::Clamp && c.phase != app::Phase::Unclamp;
+  if (!rule.empty() && !harmless(c.fault, c.phase) && (rule != "I7" || clamped)) {
+    bool seen = false;
+    for (const auto& e : r.reactions) seen = seen || sim::to_string(e.rule) == rule;
+    EXPECT_TRUE(seen) << "the plant monitor saw no " << rule << " cause for " << c.fault;
+  }
   test::expect_complete_journal(test::read_records(o.journal));
   std::filesystem::remove_all(dir);
 }
@@ -122,6 +185,35 @@ std::string name(const ::testing::TestParamInfo<Case>& i) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllFaults, FaultMatrix, ::testing::ValuesIn(cases()), name);
+
+// The calibration passes its age limit while the cell cuts carcass 1: that
+// carcass finishes, carcass 2 is refused with CALIBRATION_INVALID before any
+// motion, and the status says why.
+TEST(FaultMatrixCalibration, ExpiryWhileRunningFinishesTheCarcassThenRefuses) {
+  const auto cfg = config::load_embedded_sim();
+  cli::SimRunOptions o;
+  o.carcasses = 2;
+  o.valve_terminal = cli::SimValveTerminal::InProcess;
+  o.progress = false;
+  o.faults.push_back(cli::SimFault{"calibration_expires", app::Phase::CutRun, 1});
+  cli::SimCell sim(cfg, o);
+  EXPECT_STREQ(sim.cell().calibration_status(), "valid");
+  const auto r = sim.run();
+  ASSERT_EQ(r.carcasses.size(), 1u) << "end " << r.end_state;
+  EXPECT_TRUE(r.carcasses[0].completed);
+  EXPECT_EQ(r.carcasses[0].cuts_done, 7);
+  EXPECT_EQ(r.end_state, "Stopped");
+  EXPECT_TRUE(sim.cell().alarms().active(app::AlarmCode::CalibrationInvalid));
+  EXPECT_EQ(r.interlock_violations, 0u);
+  app::StatusSnapshot st;
+  app::fill_status(sim.cell(), "production", 0, st);
+  EXPECT_NE(std::string(st.calibration).find("expired while running"), std::string::npos) << st.calibration;
+  bool listed = false;
+  for (std::uint32_t i = 0; i < st.alarm_count; ++i)
+    listed = listed || std::string(st.alarms[i]) == "CALIBRATION_INVALID";
+  EXPECT_TRUE(listed);
+  EXPECT_FALSE(r.ok);
+}
 
 // Production refuses an expired calibration before any motion.
 TEST(FaultMatrixCalibration, ExpiredCalibrationStopsBeforeMotion) {

@@ -101,9 +101,59 @@ std::string name(const ::testing::TestParamInfo<Mutant>& i) { return i.param.nam
 
 INSTANTIATE_TEST_SUITE_P(EveryRule, Mutation, ::testing::ValuesIn(mutants()), name);
 
-// Every rule of the table has a mutant.
+// Retract before park: the operator stops the cell in the middle of a cut,
+// then resets it. The cutting robot must leave the carcass by a Retract before
+// its park; the mutant parks straight away and the monitor names RT.
+cli::SimRunResult stop_mid_cut_then_reset(const app::InterlockMutation* m) {
+  const auto cfg = config::load_embedded_sim();
+  cli::SimRunOptions o;
+  o.valve_terminal = cli::SimValveTerminal::InProcess;
+  o.progress = std::getenv("OVICUT_MUTATION_PROGRESS") != nullptr;
+  o.mutation = m;
+  o.stop_on_violation = m != nullptr;
+  o.max_sim_s_per_carcass = 110;  // the first cut starts at about 70 s
+  bool stopped = false;
+  int stage = 0;  // 0 cutting, 1 stopped mid-cut, 2 reset, 3 parked and stopped again (the run ends)
+  o.on_step = [&](cli::SimCell& s) {
+    app::Cell& c = s.cell();
+    if (stage == 0 && c.phase() == app::Phase::CutRun && c.cut_link().status().moving &&
+        c.cut_link().status().path_progress >= 3) {
+      stopped = c.command(app::Command::Stop);
+      stage = stopped ? 1 : 0;
+    } else if (stage == 1 && c.state() == app::State::Stopped) {
+      stage = c.command(app::Command::Reset) ? 2 : 1;
+    } else if (stage == 2 && c.state() == app::State::Idle) {
+      stage = c.command(app::Command::Stop) ? 3 : 2;
+    }
+  };
+  cli::SimCell sim(cfg, o);
+  auto r = sim.run();
+  EXPECT_TRUE(stopped) << "the cut never started";
+  return r;
+}
+
+TEST(RetractBeforePark, AStoppedCutLeavesTheCarcassFirst) {
+  const auto r = stop_mid_cut_then_reset(nullptr);
+  EXPECT_EQ(r.violations_by_rule[sim::index(sim::PlantRule::RT)], 0u) << (r.violations.empty() ? "" : r.violations[0]);
+  EXPECT_EQ(r.interlock_violations, 0u) << (r.violations.empty() ? "" : r.violations[0]);
+  EXPECT_EQ(r.cut_retracts, 1u);
+  EXPECT_EQ(r.end_state, "Stopped");  // parked, Idle, then stopped by the test
+}
+
+TEST(RetractBeforePark, AParkWithoutRetractIsCaught) {
+  app::InterlockMutation m;
+  m.rule = "RT";
+  const auto r = stop_mid_cut_then_reset(&m);
+  const auto caught = r.violations_by_rule[sim::index(sim::PlantRule::RT)];
+  std::printf("| RT | no Retract: a cut stopped mid-way is parked at once | %s | %s |\n", caught > 0 ? "yes" : "NO",
+              r.violations.empty() ? "(none)" : r.violations[0].c_str());
+  EXPECT_GT(caught, 0u);
+}
+
+// Every rule of the table has a mutant (RT's is RetractBeforePark above).
 TEST(MutationTable, CoversEveryRule) {
   std::array<bool, sim::kPlantRuleCount> seen{};
+  seen[sim::index(sim::PlantRule::RT)] = true;
   for (const auto& m : mutants()) seen[sim::index(m.rule)] = true;
   for (std::size_t i = 0; i < sim::kPlantRuleCount; ++i) EXPECT_TRUE(seen[i]) << sim::kPlantRuleNames[i];
 }

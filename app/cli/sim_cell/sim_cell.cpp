@@ -224,6 +224,8 @@ struct SimCell::Impl {
       (void)scan_robot->inject_fault(name.substr(11));
     } else if (name.rfind("cut_robot.", 0) == 0) {
       (void)cut_robot->inject_fault(name.substr(10));
+    } else if (name == "calibration_expires") {
+      cell->set_calibration_expiry(clock.now());  // passes its age limit now, while running
     } else if (name == "scan_failed") {
       scanner->set_fail_next(true);
     } else if (name == "plan_rejected") {
@@ -394,6 +396,7 @@ SimRunResult SimCell::run() {
     res.violations_by_rule[i] = s.monitor->violations(static_cast<sim::PlantRule>(i));
   res.reactions = s.monitor->reactions();
   res.coverage = s.monitor->coverage();
+  res.cut_retracts = s.cut_robot->retracts();
   res.sim_seconds = hal::ns_to_s(s.clock.now() - s.t0);
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   res.end_state = app::to_string(s.cell->state());

@@ -76,6 +76,7 @@ struct SimRunResult {
   std::array<std::uint64_t, sim::kPlantRuleCount> violations_by_rule{};
   std::vector<sim::Reaction> reactions;  // must-stop episodes and their measured reactions
   sim::PlantCoverage coverage;           // what the plant monitor could not see
+  std::uint64_t cut_retracts = 0;        // Retract moves of the cutting robot (blade out of the carcass)
   std::uint64_t steps = 0;
   double sim_seconds = 0;
   double wall_seconds = 0;

@@ -17,6 +17,7 @@ std::vector<std::string> sim_fault_names() {
   names.emplace_back("scan_failed");
   names.emplace_back("plan_rejected");
   names.emplace_back("calibration_expired");
+  names.emplace_back("calibration_expires");
   return names;
 }
 
@@ -33,7 +34,8 @@ app::Phase default_fault_phase(const std::string& n) {
   if (n == "both_switches_on" || n == "supply_loss" || n == "slow_responses" || n == "scan_failed")
     return Phase::ScanMove;
   if (n == "carcass_absent" || n == "guard_open") return Phase::ScanSettle;
-  if (n == "plan_rejected") return Phase::Clamp;  // before the first scan
+  if (n == "plan_rejected") return Phase::Clamp;
+  if (n == "calibration_expires") return Phase::CutRun;  // the carcass being cut finishes  // before the first scan
   if (n.rfind("scan_robot.", 0) == 0) return Phase::ScanMove;
   return Phase::CutRun;  // pressure_loss, connection_drop, estop, cutter_fault, cut_robot.*
 }

@@ -32,6 +32,12 @@ void Cell::set_calibration(const Pose& X, const Pose& Y, bool valid) {
   calib_valid_ = valid;
 }
 
+const char* Cell::calibration_status() const {
+  if (!calib_valid_) return "missing, expired or out of limits: production refused; run the calibration mode";
+  if (now_ >= calib_expires_) return "expired while running: no new carcass is started; run the calibration mode";
+  return "valid";
+}
+
 void Cell::recover_unknown_carcass(std::uint32_t carcass_id) {
   carcass_id_ = carcass_id;
   // The carcass still on the hook keeps its id when it is scanned again.
@@ -258,7 +264,7 @@ void Cell::step_state(hal::Nanos now) {
       }
       // Resetting: park both robots, one after the other (never both moving).
       if (!in_.scan_parked && !in_.scan_moving && !in_.cut_moving) (void)scan_link_.park();
-      if (in_.scan_parked && !in_.cut_parked && !in_.cut_moving) (void)cut_link_.park();
+      if (in_.scan_parked && !in_.cut_parked && !in_.cut_moving && retract_step()) (void)cut_link_.park();
       if (robots_parked() && in_.terminal_ok) enter(State::Idle, now);
       break;
     }

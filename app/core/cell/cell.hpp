@@ -86,6 +86,12 @@ class Cell final : public drivers::CommandGate {
 
   // The calibration the cell cuts with; invalid: production is refused.
   void set_calibration(const Pose& X, const Pose& Y, bool valid);
+  // When (this clock) the calibration passes its age limit: checked before
+  // every carcass, so the carcass being cut finishes and the next is refused
+  // with CALIBRATION_INVALID.
+  void set_calibration_expiry(hal::Nanos at) { calib_expires_ = at; }
+  // "valid", or why production is refused (the status shows it).
+  [[nodiscard]] const char* calibration_status() const;
   // After a restart with a carcass in the cell (journal): start Aborted, the
   // carcass state unknown; Clear and a new scan are required before any cut (I8).
   void recover_unknown_carcass(std::uint32_t carcass_id);
@@ -143,9 +149,11 @@ class Cell final : public drivers::CommandGate {
   bool motion_done(const drivers::RobotLink& l) const;
   bool motion_timed_out(hal::Nanos now) const { return now - phase_start_ > opt_.motion_timeout; }
   bool check_command(const drivers::RobotLink& l, hal::Nanos now);
+  // A cut interrupted with the blade in the carcass: Retract, then done (true).
+  bool retract_step();
   void start_carcass(hal::Nanos now);
   void end_carcass(bool completed, hal::Nanos now);
-  bool calibration_ok() const { return calib_valid_; }
+  bool calibration_ok() const { return calib_valid_ && now_ < calib_expires_; }
   // cell_calibration.cpp
   void start_calibration(hal::Nanos now);
   void step_calibration(hal::Nanos now);
@@ -172,6 +180,7 @@ class Cell final : public drivers::CommandGate {
   bool in_cut_window_ = false;
   bool fresh_scan_ = false;
   bool calib_valid_ = false;
+  hal::Nanos calib_expires_ = INT64_MAX;
   Pose X_, Y_;
   bool in_carcass_ = false;
   bool command_sent_ = false;  // the current phase's robot command went out
@@ -195,6 +204,8 @@ class Cell final : public drivers::CommandGate {
   bool calib_mode_ = false;  // the interlock table's Mode::Calibration
   std::uint32_t calibrations_done_ = 0;
   bool mutant_acted_ = false, mutant_outputs_ = false;  // InterlockMutator
+  bool blade_in_ = false;                               // a cut path was started and has not reached its retract
+  bool retract_sent_ = false;
 };
 
 }  // namespace ovicut::app

@@ -34,6 +34,22 @@ bool Cell::check_command(const drivers::RobotLink& l, hal::Nanos now) {
   return true;
 }
 
+bool Cell::retract_step() {
+  if (!blade_in_ || InterlockMutator::skips_retract(*this)) {
+    blade_in_ = false;
+    return true;
+  }
+  if (!retract_sent_) {
+    if (!in_.cut_moving) retract_sent_ = cut_link_.retract();
+    return false;
+  }
+  if (motion_done(cut_link_)) {
+    blade_in_ = retract_sent_ = false;
+    return true;
+  }
+  return false;
+}
+
 void Cell::start_carcass(hal::Nanos now) {
   in_carcass_ = true;
   carcass_start_ = now;
@@ -77,6 +93,11 @@ void Cell::step_cycle(hal::Nanos now) {
       }
       if (!in_.carcass_present) {
         if (auto s = after_command(state_, Command::Suspend)) enter(*s, now);
+        break;
+      }
+      // The calibration is checked before every carcass, not only at Start.
+      if (!calibration_ok()) {
+        raise(AlarmCode::CalibrationInvalid, now, 1);
         break;
       }
       if (in_.estop_ok && in_.guard_ok && robots_parked()) set_phase(Phase::Identify, now);
@@ -202,11 +223,13 @@ void Cell::step_cycle(hal::Nanos now) {
         }
         if (!cut_link_.run_path(path_id)) break;
         command_sent_ = true;
+        blade_in_ = blade_in_ || run;  // until the path's end or a retract
         break;
       }
       if (!check_command(cut_link_, now)) break;
       if (motion_done(cut_link_) && cut_link_.status().path_done) {
         if (run) {
+          blade_in_ = false;  // at the retract pose
           ++cuts_done_;
           obs_.on_cut_done(carcass_id_, planner_.cut_id(cut_run_order_), now);
           set_phase(Phase::CutSpinDown, now, planner_.cut_id(cut_run_order_));
@@ -277,6 +300,7 @@ void Cell::step_cycle(hal::Nanos now) {
       cutter_cmd_ = false;
       in_cut_window_ = false;
       if (!in_.cut_parked) {
+        if (!retract_step()) break;  // out of the carcass before any joint move
         if (!in_.cut_moving && !in_.scan_moving && (!command_sent_ || motion_done(cut_link_))) {
           command_sent_ = cut_link_.park();
         }

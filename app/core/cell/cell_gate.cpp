@@ -10,7 +10,7 @@ bool Cell::permit(const drivers::RobotLink& link, drivers::RobotCommand cmd, int
   Request r;
   r.robot = &link == &scan_link_ ? Robot::Scanning : Robot::Cutting;
   r.kind = RequestKind::RobotMotion;
-  r.toward_safe_zone = cmd == C::Park || cmd == C::Sterilise;
+  r.toward_safe_zone = cmd == C::Park || cmd == C::Sterilise || cmd == C::Retract;  // out of the carcass
   // Odd path ids are cuts (approach to retract), even ones transits (cell_cycle.cpp).
   if (cmd == C::RunPath && (arg % 2) == 1) r.kind = RequestKind::CutPath;
   // Motion only in the states that move robots: the cycle, resetting (park), completing.

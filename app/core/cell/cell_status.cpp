@@ -9,6 +9,7 @@ void fill_status(const Cell& cell, const char* mode, double uptime_s, StatusSnap
   out.carcass_id = cell.carcass_id();
   out.clear_alarms();
   for (std::size_t i = 0; i < cell.alarms().size(); ++i) out.add_alarm(to_string(cell.alarms()[i].code));
+  out.set_calibration(cell.calibration_status());
   out.carcasses_completed = cell.carcasses_completed();
   out.carcasses_aborted = cell.carcasses_aborted();
   out.cuts_done = static_cast<std::uint64_t>(cell.cuts_done());

@@ -30,7 +30,7 @@ enum class MutantAct : std::uint8_t {
 };
 
 struct InterlockMutation {
-  const char* rule = "";  // "I1" .. "I9", "C1": skipped by the gate, its alarms dropped
+  const char* rule = "";  // "I1" .. "I9", "C1": skipped by the gate, its alarms dropped; "RT": no retract
   // Blind to the rule's causes: these inputs read healthy whatever they are.
   bool blind_safety = false;  // E-stop chain and guard (I1)
   bool blind_links = false;   // robot heartbeats and the valve terminal (I6)

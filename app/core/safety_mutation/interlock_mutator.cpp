@@ -90,4 +90,8 @@ bool InterlockMutator::outputs(Cell& c, drivers::VtOutputs& out) {
   return std::strcmp(m->rule, "I5") == 0;
 }
 
+bool InterlockMutator::skips_retract(const Cell& c) {
+  return c.opt_.mutation != nullptr && std::strcmp(c.opt_.mutation->rule, "RT") == 0;
+}
+
 }  // namespace ovicut::app

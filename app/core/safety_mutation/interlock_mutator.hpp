@@ -21,6 +21,8 @@ struct InterlockMutator {
   static void act(Cell& c, hal::Nanos now);
   // Before the coils are checked: forced coils; whether I5's check is skipped.
   static bool outputs(Cell& c, drivers::VtOutputs& out);
+  // "RT": an interrupted cut is parked without its retract.
+  static bool skips_retract(const Cell& c);
 };
 
 }  // namespace ovicut::app

@@ -55,6 +55,8 @@ Expected<StatusFile, StatusReadError> parse_status_json(const std::string& body,
       if (!a.is_string()) throw std::runtime_error("an alarm is not a string");
       s.add_alarm(a.get<std::string>());
     }
+    if (j.contains("calibration") && j["calibration"].is_string())  // since issue 11
+      s.set_calibration(j["calibration"].get<std::string>());
     const json& c = need(j, "counters");
     s.carcasses_completed = num<std::uint64_t>(c, "carcasses_completed");
     s.carcasses_aborted = num<std::uint64_t>(c, "carcasses_aborted");
@@ -116,6 +118,7 @@ void print_status(const StatusFile& f, std::int64_t now_wall_ns, std::ostream& o
   if (s.alarm_count == 0) out << "none";
   for (std::uint32_t i = 0; i < s.alarm_count && i < kStatusMaxAlarms; ++i) out << (i ? ", " : "") << s.alarms[i];
   out << '\n';
+  if (s.calibration[0] != '\0') out << "calibration: " << s.calibration << '\n';
   std::snprintf(b, sizeof b, "carcasses:  %llu completed, %llu aborted; %llu cuts done\n",
                 static_cast<unsigned long long>(s.carcasses_completed),
                 static_cast<unsigned long long>(s.carcasses_aborted), static_cast<unsigned long long>(s.cuts_done));

@@ -71,6 +71,9 @@ std::size_t format_status_json(const StatusSnapshot& s, const StatusMeta& m, cha
     o.str(s.alarms[i], kStatusAlarmSize);
   }
   o.put("],");
+  o.key("calibration");
+  o.str(s.calibration, sizeof s.calibration);
+  o.put(',');
   o.key("counters");
   o.put('{');
   o.key("carcasses_completed");

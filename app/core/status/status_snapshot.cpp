@@ -15,6 +15,7 @@ void copy_bounded(char* dst, std::size_t n, std::string_view s) {
 void StatusSnapshot::set_state(std::string_view s) { copy_bounded(state, sizeof state, s); }
 void StatusSnapshot::set_mode(std::string_view s) { copy_bounded(mode, sizeof mode, s); }
 void StatusSnapshot::set_phase(std::string_view s) { copy_bounded(phase, sizeof phase, s); }
+void StatusSnapshot::set_calibration(std::string_view s) { copy_bounded(calibration, sizeof calibration, s); }
 
 bool StatusSnapshot::add_alarm(std::string_view code) {
   if (alarm_count >= kStatusMaxAlarms) return false;

@@ -12,6 +12,7 @@ namespace ovicut::app {
 inline constexpr std::size_t kStatusNameSize = 16;
 inline constexpr std::size_t kStatusMaxAlarms = 8;
 inline constexpr std::size_t kStatusAlarmSize = 32;
+inline constexpr std::size_t kStatusCalibrationSize = 96;
 
 struct StatusSnapshot {
   char state[kStatusNameSize] = {};                      // PackML state name, e.g. "Execute"
@@ -20,6 +21,7 @@ struct StatusSnapshot {
   std::uint32_t carcass_id = 0;                          // 0: none in the cell
   std::uint32_t alarm_count = 0;                         // active alarms listed in alarms[0..count) (<= 8)
   char alarms[kStatusMaxAlarms][kStatusAlarmSize] = {};  // stable codes, e.g. "PRESSURE_LOW"
+  char calibration[kStatusCalibrationSize] = {};         // "valid", or why production is refused
   std::uint64_t carcasses_completed = 0;
   std::uint64_t carcasses_aborted = 0;
   std::uint64_t cuts_done = 0;
@@ -35,6 +37,7 @@ struct StatusSnapshot {
   void set_state(std::string_view s);
   void set_mode(std::string_view s);
   void set_phase(std::string_view s);
+  void set_calibration(std::string_view s);
   void clear_alarms() { alarm_count = 0; }
   // false (and nothing added) when 8 are listed already.
   bool add_alarm(std::string_view code);

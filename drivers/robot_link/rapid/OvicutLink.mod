@@ -16,7 +16,11 @@ MODULE OvicutLink
   ! checked here, so that a gateway or wiring fault cannot forge a command.
   !
   ! Commands: GoScanPose k, GoCalibPose k, RunPath j, Park, Sterilise ms,
-  ! Stop, ResetFault, RequestPose. Scan poses (tool0 in wobj0) and
+  ! Stop, ResetFault, RequestPose, Retract.
+  ! Retract before park: a cut (odd path id) stopped with the blade in the
+  ! carcass is left only along the cut's retract direction (its last
+  ! robtarget minus the one before), as far, at vRetract; Park and Sterilise
+  ! retract first, scan and calibration poses and paths are refused. Scan poses (tool0 in wobj0) and
   ! calibration joints are read at start-up from HOME:/ovicut/, written by
   ! the plant engineer from the same cell configuration ovicut runs.
   ! Cut paths are downloaded into cutPath{} (robtargets of tCutter in wobj0,
@@ -38,6 +42,7 @@ MODULE OvicutLink
   VAR speeddata speedPath := [250, 500, 5000, 1000];   ! cut_robot.speed_mm_s
   VAR zonedata zonePath := z1;                           ! cut_robot.zone_mm
   VAR speeddata speedMove := v1000;
+  VAR speeddata vRetract := [60, 500, 5000, 1000];    ! a quarter of speedPath
   CONST num maxPoses := 32;
   VAR robtarget scanPoses{maxPoses};
   VAR jointtarget calibJoints{maxPoses};
@@ -62,6 +67,7 @@ MODULE OvicutLink
   CONST num CMD_STOP := 6;
   CONST num CMD_RESET_FAULT := 7;
   CONST num CMD_REQUEST_POSE := 8;
+  CONST num CMD_RETRACT := 9;
 
   CONST num ACK_ACCEPTED := 0;
   CONST num ACK_BUSY := 1;
@@ -70,6 +76,7 @@ MODULE OvicutLink
   CONST num ACK_FAULTED := 4;
   CONST num ACK_NO_PATH := 5;
   CONST num ACK_UNKNOWN := 6;
+  CONST num ACK_REFUSED := 7;
 
   CONST num PATH_OK := 0;
   CONST num PATH_CRC := 1;
@@ -122,6 +129,7 @@ MODULE OvicutLink
   VAR num nPath := 0;
   VAR num pathId := -1;
   VAR bool pathLoaded := FALSE;
+  VAR bool bladeIn := FALSE;      ! a cut started and not at its retract
   VAR bool rxActive := FALSE;
   VAR bool rxBroken := FALSE;
   VAR num rxTransfer := 0;
@@ -235,6 +243,7 @@ MODULE OvicutLink
       progress := 0;
       MoveJ cutPath{1}, speedMove, fine, tCutter \WObj:=wobj0;
       progress := 1;
+      bladeIn := (pathId MOD 2) = 1;   ! odd ids are cuts: the blade enters
       SetDO doPathStarted, 1;
       SetDO doPathDone, 0;
       FOR i FROM 2 TO nPath - 1 DO
@@ -245,12 +254,17 @@ MODULE OvicutLink
       ENDIF
       WaitRob \InPos;
       progress := nPath;
+      bladeIn := FALSE;
       SetDO doPathStarted, 0;
       SetDO doPathDone, 1;
       pathDone := TRUE;
+    CASE CMD_RETRACT:
+      Retract;
     CASE CMD_PARK:
+      Retract;
       MoveAbsJ parkJoints, speedMove, fine, tool0;
     CASE CMD_STERILISE:
+      Retract;
       MoveAbsJ parkJoints, speedMove, fine, tool0;
       moving := FALSE;
       inPosition := TRUE;
@@ -294,7 +308,7 @@ MODULE OvicutLink
     cmd := rx{2};
     sess := rx{3};
     arg := GetU32(4);
-    IF seq = 0 OR cmd = 0 OR cmd > 8 OR sess = 0 OR arg >= 2147483648 THEN
+    IF seq = 0 OR cmd = 0 OR cmd > 9 OR sess = 0 OR arg >= 2147483648 THEN
       RETURN;
     ENDIF
     IF sess <> session THEN
@@ -339,6 +353,8 @@ MODULE OvicutLink
         res := ACK_BAD_ARG;
       ELSEIF cmd = CMD_RUN_PATH AND (NOT pathLoaded OR arg <> pathId) THEN
         res := ACK_NO_PATH;
+      ELSEIF bladeIn AND (cmd = CMD_GO_SCAN OR cmd = CMD_GO_CALIB OR cmd = CMD_RUN_PATH) THEN
+        res := ACK_REFUSED;   ! the blade is in the carcass: Retract (or Park) first
       ELSE
         pendCmd := cmd;
         pendArg := arg;
@@ -490,6 +506,22 @@ MODULE OvicutLink
     ENDIF
     PulseDO \PLength:=0.01, doPdAck;   ! the gateway's FIFO presents the next entry
   ENDTRAP
+
+  !*******************************************************************************
+  ! Out of the carcass along the interrupted cut's retract direction, at
+  ! reduced speed, keeping the tool's orientation; nothing when the blade is out.
+  PROC Retract()
+    VAR robtarget p;
+    VAR pos dir;
+    IF NOT bladeIn OR nPath < 2 THEN
+      RETURN;
+    ENDIF
+    dir := cutPath{nPath}.trans - cutPath{nPath - 1}.trans;
+    p := CRobT(\Tool:=tCutter \WObj:=wobj0);
+    p.trans := p.trans + dir;
+    MoveL p, vRetract, fine, tCutter \WObj:=wobj0;
+    bladeIn := FALSE;
+  ENDPROC
 
   !*******************************************************************************
   PROC StopNow()
