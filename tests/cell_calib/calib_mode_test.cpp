@@ -1,6 +1,6 @@
 // The cell's calibration mode (issue 6) on the simulated cell: the robots,
 // the scanner and the solver as in production, the interlock table in
-// Mode::Calibration (C1), the InterlockMonitor watching the plant.
+// Mode::Calibration (C1), the plant monitor (sim/plant_monitor) watching the plant.
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -90,7 +90,8 @@ TEST(LinkCodec, RefusesMalformedFrames) {
   EXPECT_EQ(decode(g, kIds, a), DecodeResult::BadCrc);
   // Field checks: seq 0, unknown command, fault bit without a code.
   EXPECT_EQ(decode(encode(kIds, CommandFrame{0, RobotCommand::Park, 1, 0}), kIds, c), DecodeResult::BadField);
-  EXPECT_EQ(decode(encode(kIds, CommandFrame{1, static_cast<RobotCommand>(9), 1, 0}), kIds, c), DecodeResult::BadField);
+  EXPECT_EQ(decode(encode(kIds, CommandFrame{1, static_cast<RobotCommand>(kMaxCommandCode + 1), 1, 0}), kIds, c),
+            DecodeResult::BadField);
   EXPECT_EQ(decode(encode(kIds, CommandFrame{1, RobotCommand::Park, 1, -1}), kIds, c), DecodeResult::BadField);
   StatusFrame s;
   EXPECT_EQ(decode(encode(kIds, StatusFrame{1, status_bit::kFault, 0, 0, 0, 0}), kIds, s), DecodeResult::BadField);
