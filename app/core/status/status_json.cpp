@@ -71,9 +71,11 @@ std::size_t format_status_json(const StatusSnapshot& s, const StatusMeta& m, cha
     o.str(s.alarms[i], kStatusAlarmSize);
   }
   o.put("],");
-  o.key("calibration");
-  o.str(s.calibration, sizeof s.calibration);
-  o.put(',');
+  if (s.calibration[0] != '\0') {  // since issue 11; absent from older writers
+    o.key("calibration");
+    o.str(s.calibration, sizeof s.calibration);
+    o.put(',');
+  }
   o.key("counters");
   o.put('{');
   o.key("carcasses_completed");
