@@ -4,6 +4,7 @@
 #include <time.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -53,8 +54,11 @@ std::unique_ptr<hal::CanBus> open_link(const config::RobotLinkConfig& l, const h
 }
 
 // The calibration in use: refused for production if missing, expired or out
-// of limits (the same check the cell's calibration mode applies).
-bool load_calibration(const config::CellConfig& cfg, Pose& X, Pose& Y) {
+// of limits (the same check the cell's calibration mode applies). `expires`:
+// when it passes its age limit, on the control cycle's clock, so that the
+// cell checks it before every carcass.
+bool load_calibration(const config::CellConfig& cfg, const hal::Clock& clock, Pose& X, Pose& Y, hal::Nanos& expires) {
+  expires = INT64_MAX;
   auto c = read_calib_json(cfg.calibration.file);
   if (!c) {
     std::fprintf(stderr, "ovicut run: %s (production refused: CALIBRATION_INVALID)\n", c.error().what.c_str());
@@ -62,6 +66,10 @@ bool load_calibration(const config::CellConfig& cfg, Pose& X, Pose& Y) {
   }
   X = c->X;
   Y = c->Y;
+  if (const auto when = parse_iso8601_utc(c->date)) {
+    const auto left = *when + std::chrono::hours(24) * cfg.calibration.max_age_days - std::chrono::system_clock::now();
+    expires = clock.now() + std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+  }
   if (auto v = check_validity(*c, cfg.calibration, std::chrono::system_clock::now()); !v) {
     std::fprintf(stderr, "ovicut run: %s: %s (production refused: CALIBRATION_INVALID)\n", cfg.calibration.file.c_str(),
                  v.error().c_str());
@@ -84,7 +92,8 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
     std::fprintf(stderr, "ovicut run: warning: memory not locked: %s\n", m.error().c_str());
   hal::SystemClock clock;
   Pose X, Y;
-  const bool calib_ok = load_calibration(cfg, X, Y);
+  hal::Nanos calib_expires = INT64_MAX;
+  const bool calib_ok = load_calibration(cfg, clock, X, Y, calib_expires);
   auto master = std::make_unique<hal::LibmodbusMaster>(drivers::libmodbus_options(cfg.valve_terminal), clock);
   drivers::ValveTerminal vt(*master, cfg.valve_terminal, cfg.carcass_id, clock);
   auto scan_bus = open_link(cfg.scan_link, clock, "scan_link");
@@ -110,6 +119,7 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
   co.calibrate = o.calibrate;  // saved to [calibration] file, taken into use when valid
   Cell cell(cfg, vt, *scan_bus, *cut_bus, *scanner, planner, obs, co);
   cell.set_calibration(X, Y, calib_ok);
+  cell.set_calibration_expiry(calib_expires);
   if (recovered->carcass_in_cell)
     cell.recover_unknown_carcass(recovered->carcass_id);
   else if (recovered->last_carcass_id > 0)

@@ -78,9 +78,9 @@ void parity(double outliers, bool rotation_prior_too_large) {
 
 TEST(CalibMlParity, CleanWithin5Percent) { parity(0.0, false); }
 TEST(CalibMlParity, TenPercentOutliersWithin5PercentWhateverThePrior) { parity(0.1, true); }
-// Known failure (docs/calibration.md): a rotation prior 10x too large with a
-// translation prior 10x too small on clean data.
-TEST(CalibMlParity, DISABLED_CleanWithin5PercentRotationPriorTooLarge) { parity(0.0, true); }
+// Not met, and so not a test here (docs/calibration.md, open): a rotation
+// prior 10x too large with a translation prior 10x too small on clean data
+// (parity(0.0, true)) is 1.48 / 2.03 times the ML error.
 
 }  // namespace
 }  // namespace ovicut::calib
