@@ -40,6 +40,10 @@ ovicut_test(plan_accuracy_test
 
 # Metamorphic relations (no truth needed): moved cloud, half the points,
 # reversed scan order, strays and holes away from the landmarks.
+ovicut_test(plan_support_test
+  SOURCES plan_support_test.cpp
+  LINKS ovicut_app ovicut_sim
+  LABELS sim)
 ovicut_test(plan_metamorphic_test
   SOURCES plan_metamorphic_test.cpp
   LINKS ovicut_app ovicut_sim

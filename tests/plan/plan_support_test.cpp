@@ -1,0 +1,80 @@
+// landmarks.support and its refusal (algo/plan/landmarks.cpp): an accepted
+// plan reports each landmark's support, and a landmark with fewer points
+// than its minimum is refused by name (LandmarkUnsupported), never planned.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+
+#include "plan_fixture.hpp"
+
+namespace ovicut {
+namespace {
+
+struct Planned {
+  config::CellConfig cfg = test::sim_config();
+  sim::ScanSet set;
+  cloud::VoxelGrid grid;
+  std::size_t points_in = 0;
+  Planned() {
+    EXPECT_TRUE(sim::simulate_scans(cfg, sim::CarcassModel::random(31), 31, set).has_value());
+    const auto prm = app::plan_params_from_config(cfg, cfg.sim.true_Y);
+    grid.reserve(prm.max_voxels, static_cast<float>(prm.voxel_mm));
+    points_in = test::merge_set(cfg, set, grid);
+  }
+  Expected<plan::Plan, plan::PlanError> plan(const plan::PlanParams& prm) {
+    auto planner = std::make_unique<plan::Planner>(prm);
+    planner->prepare(grid);
+    auto r = planner->plan(points_in);
+    if (!r) return unexpected(r.error());
+    return **r;
+  }
+};
+
+plan::PlanParams params(const config::CellConfig& cfg) {
+  auto prm = app::plan_params_from_config(cfg, cfg.sim.true_Y);
+  prm.check_reach = false;
+  return prm;
+}
+
+TEST(LandmarkSupport, AcceptedPlanReportsEnoughSupport) {
+  Planned p;
+  const auto prm = params(p.cfg);
+  auto r = p.plan(prm);
+  ASSERT_TRUE(r.has_value()) << r.error().message.data();
+  const auto& s = r->landmarks.support;
+  EXPECT_GE(s[1].points, static_cast<std::size_t>(prm.min_neck_points));
+  EXPECT_GE(s[2].points, static_cast<std::size_t>(prm.min_tip_points));
+  EXPECT_GE(s[3].points, static_cast<std::size_t>(prm.min_tip_points));
+  for (const auto& l : s) EXPECT_GE(l.spread_mm, 0.0);
+}
+
+TEST(LandmarkSupport, TooFewTipPointsRefusesNamingTheTip) {
+  Planned p;
+  auto prm = params(p.cfg);
+  auto ok = p.plan(prm);
+  ASSERT_TRUE(ok.has_value()) << ok.error().message.data();
+  // One more point than the low-y tip has: that tip is now unsupported.
+  prm.min_tip_points = static_cast<int>(ok->landmarks.support[2].points) + 1;
+  auto r = p.plan(prm);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, plan::PlanErrorCode::LandmarkUnsupported);
+  const std::string m = r.error().message.data();
+  EXPECT_NE(m.find("foreleg tip on the"), std::string::npos) << m;
+  EXPECT_NE(m.find("too few points"), std::string::npos) << m;
+}
+
+TEST(LandmarkSupport, TooFewNeckPointsRefusesNamingTheNeck) {
+  Planned p;
+  auto prm = params(p.cfg);
+  auto ok = p.plan(prm);
+  ASSERT_TRUE(ok.has_value()) << ok.error().message.data();
+  prm.min_neck_points = static_cast<int>(ok->landmarks.support[1].points) + 1;
+  auto r = p.plan(prm);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, plan::PlanErrorCode::LandmarkUnsupported);
+  EXPECT_EQ(std::string(r.error().message.data()).rfind("z_neck not supported", 0), 0u) << r.error().message.data();
+}
+
+}  // namespace
+}  // namespace ovicut
