@@ -75,7 +75,6 @@ void load_cutting(Section s, CuttingConfig& c) {
   c.centre_radius_mm = s.real("centre_radius_mm", 1, 1000);
   c.voxel_mm = s.real("voxel_mm", 0, 50);
   c.outlier_k = s.int32("outlier_k", 1, 64);
-  c.outlier_std = s.real("outlier_std", 0.1, 10);
   c.min_slab_points = s.int32("min_slab_points", 2, 100000);
   c.height_min_mm = s.real("height_min_mm", 1, 5000);
   c.height_max_mm = s.real("height_max_mm", 1, 5000);

@@ -1,5 +1,5 @@
 #pragma once
-// Is the fitted noise model consistent with the residuals? (issue 12,
+// Is the fitted noise model consistent with the residuals? (docs/calibration.md,
 // "model errors seen, not hidden"). After `robust` estimated the noise, the
 // overall variance factor is 1 by construction, so the checks look at what
 // the estimate cannot absorb:

@@ -33,4 +33,9 @@ void merge_scan(const RigidF& M, const CropSet& crop, std::span<const Point> sca
   merge_into(M, crop, scan, counts, [&](const Point& q) { return out.insert(q); });
 }
 
+void merge_carcass_scan(const Pose& Y, const Pose& A, const Pose& X, const CropSet& crop, std::span<const Point> scan,
+                        VoxelGrid& out, MergeCounts& counts) {
+  merge_scan(to_float(scan_to_base(Y, A, X)), crop, scan, out, counts);
+}
+
 }  // namespace ovicut::cloud

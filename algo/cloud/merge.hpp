@@ -28,4 +28,11 @@ void merge_scan(const RigidF& M, const CropSet& crop, std::span<const Point> sca
 // The same, inserting into a voxel grid instead of a cloud.
 void merge_scan(const RigidF& M, const CropSet& crop, std::span<const Point> scan, VoxelGrid& out, MergeCounts& counts);
 
+// One scan of a carcass into the robot base {O2}: Q_i = Y^-1 A_i X D_i
+// (spec cell.md), fixtures cropped, into the grid. The one merge step of
+// both `ovicut plan` (scans from files) and the cell's plan worker (scans
+// from memory): they differ only in where D_i and A_i come from.
+void merge_carcass_scan(const Pose& Y, const Pose& A, const Pose& X, const CropSet& crop, std::span<const Point> scan,
+                        VoxelGrid& out, MergeCounts& counts);
+
 }  // namespace ovicut::cloud

@@ -105,7 +105,7 @@ Expected<void, PlanError> Planner::horizontal_cut(int id, double z, std::span<co
   cp.spacing_mm = prm_.waypoint_spacing_mm;
   cp.part_gap_mm = prm_.part_gap_mm;
   cp.node_mm = 2 * prm_.voxel_mm;
-  cp.start_low_y = prm_.start_low_y;
+  cp.start_low_y = prm_.start_side == StartSide::LowY;
   cp.facing = facing;
   int parts = 0;
   const ContourStatus st = tracer_.trace(slab, cp, contour_, parts);

@@ -29,6 +29,11 @@ Cell::Cell(const config::CellConfig& cfg, drivers::ValveTerminal& vt, hal::CanBu
   flange_.resize(n);
 }
 
+Expected<void, drivers::DriverError> Cell::configure() {
+  if (auto r = scan_link_.configure(); !r) return r;
+  return cut_link_.configure();
+}
+
 void Cell::set_calibration(const Pose& X, const Pose& Y, bool valid) {
   X_ = X;
   Y_ = Y;

@@ -6,6 +6,7 @@
 #include "algo/cloud/merge.hpp"
 #include "algo/cloud/rigid.hpp"
 #include "app/support/atomic_file.hpp"
+#include "app/planning/path_fit.hpp"
 #include "app/planning/plan_json.hpp"
 #include "app/planning/plan_params_from_config.hpp"
 #include "app/planning/plan_rapid.hpp"
@@ -72,8 +73,7 @@ void PlanWorker::work() {
   cloud::MergeCounts counts;
   const std::size_t n = std::min(job_.scans.size(), job_.flange.size());
   for (std::size_t i = 0; i < n; ++i) {
-    const cloud::RigidF M = cloud::to_float(cloud::scan_to_base(job_.Y, job_.flange[i], job_.X));
-    cloud::merge_scan(M, crop_, job_.scans[i].points(), grid_, counts);
+    cloud::merge_carcass_scan(job_.Y, job_.flange[i], job_.X, crop_, job_.scans[i].points(), grid_, counts);
   }
   planner_->prepare(grid_);
   auto result = planner_->plan(counts.in);
@@ -99,11 +99,7 @@ void PlanWorker::work() {
     const auto k = static_cast<std::size_t>(n_cuts_);
     // A path or transit that does not fit the reserved download is refused
     // by name: a cut is never shortened (config/capacities.hpp).
-    if (c.via.size() + 1 > transit_[k].size() || c.waypoints.size() + 2 > path_[k].size()) {
-      const bool transit = c.via.size() + 1 > transit_[k].size();
-      std::snprintf(error_.data(), error_.size(), "cut %d: PATH_TOO_LONG: %s of %zu points exceeds the capacity of %zu",
-                    id, transit ? "transit" : "path", transit ? c.via.size() + 1 : c.waypoints.size() + 2,
-                    transit ? transit_[k].size() : path_[k].size());
+    if (!cut_fits(c, path_[k].size(), transit_[k].size(), error_)) {
       n_cuts_ = 0;
       state_.store(static_cast<int>(PlanStatus::Failed), std::memory_order_release);
       return;

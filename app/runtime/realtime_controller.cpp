@@ -26,7 +26,7 @@
 #include "app/runtime/unavailable_scanner.hpp"
 #include "app/status/status_file_writer.hpp"
 #include "app/status/status_publisher.hpp"
-#include "drivers/scanner_link/scanner_link_options.hpp"
+#include "drivers/scanner_link/scanner_link.hpp"
 #include "hal/linux/libmodbus_master.hpp"
 #include "hal/linux/socketcan_bus.hpp"
 #include "hal/linux/udp_can_bus.hpp"
@@ -96,12 +96,16 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
   const bool calib_ok = load_calibration(cfg, clock, X, Y, calib_expires);
   auto master = std::make_unique<hal::LibmodbusMaster>(drivers::libmodbus_options(cfg.valve_terminal), clock);
   drivers::ValveTerminal vt(*master, cfg.valve_terminal, cfg.carcass_id, clock);
+  if (auto r = vt.configure(); !r) throw StartupError("ovicut run: " + std::string(r.error().message()));
   auto scan_bus = open_link(cfg.scan_link, clock, "scan_link");
   auto cut_bus = open_link(cfg.cut_link, clock, "cut_link");
   // The scanner link to the bridge on the scanner PC (docs/scanner-link.md), or none.
   std::unique_ptr<hal::Scanner> scanner = std::make_unique<UnavailableScanner>();
-  if (cfg.scanner.transport == config::ScannerTransport::Tcp)
-    scanner = std::make_unique<hal::TcpScanner>(drivers::tcp_scanner_options(cfg.scanner));
+  if (cfg.scanner.transport == config::ScannerTransport::Tcp) {
+    auto link = std::make_unique<drivers::ScannerLink>(drivers::ScannerLinkOptions::from_config(cfg.scanner), clock);
+    if (auto r = link->configure(); !r) throw StartupError("ovicut run: " + std::string(r.error().message()));
+    scanner = std::move(link);
+  }
   // Each carcass's plan (JSON, SVG, RAPID) is kept in the output folder.
   std::filesystem::create_directories(cfg.paths.output_dir);
   PlanWorker planner(cfg, Y, cfg.paths.output_dir);
@@ -118,6 +122,7 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
   CellOptions co;
   co.calibrate = o.calibrate;  // saved to [calibration] file, taken into use when valid
   Cell cell(cfg, vt, *scan_bus, *cut_bus, *scanner, planner, obs, co);
+  if (auto r = cell.configure(); !r) throw StartupError("ovicut run: " + std::string(r.error().message()));
   cell.set_calibration(X, Y, calib_ok);
   cell.set_calibration_expiry(calib_expires);
   if (recovered->carcass_in_cell)

@@ -99,9 +99,8 @@ Expected<MergeStats, FileError> ScanMerger::merge(const std::string& dir, const 
         errors[i] = r.error().what;
         return;
       }
-      const cloud::RigidF M = cloud::to_float(cloud::scan_to_base(Y, s.A, X));
-      cloud::merge_scan(M, crop, readers_[static_cast<std::size_t>(t)].cloud(), grids_[static_cast<std::size_t>(t)],
-                        counts[static_cast<std::size_t>(t)]);
+      cloud::merge_carcass_scan(Y, s.A, X, crop, readers_[static_cast<std::size_t>(t)].cloud(),
+                                grids_[static_cast<std::size_t>(t)], counts[static_cast<std::size_t>(t)]);
       const std::size_t d = done.fetch_add(1, std::memory_order_relaxed) + 1;
       if (t == 0 && progress) progress(d, n);
     }

@@ -124,6 +124,7 @@ struct SimCell::Impl {
       master = std::make_unique<hal::LibmodbusMaster>(lo, clock);
     }
     vt = std::make_unique<drivers::ValveTerminal>(*master, cfg.valve_terminal, cfg.carcass_id, clock);
+    if (auto r = vt->configure(); !r) throw std::runtime_error(std::string(r.error().message()));
     // Robots on the virtual bus: endpoints 0/1 the controller's links, 2/3 the robots.
     auto scfg = sim::RobotSimConfig::scanning(cfg);
     auto ccfg = sim::RobotSimConfig::cutting(cfg);
@@ -166,6 +167,7 @@ struct SimCell::Impl {
                                                         : opt.out_dir + "/calib.json";
     app::CellObserver& obs = jobs ? static_cast<app::CellObserver&>(*jobs) : report;
     cell = std::make_unique<app::Cell>(cfg, *vt, can.endpoint(0), can.endpoint(1), *scanner, *planner, obs, co);
+    if (auto r = cell->configure(); !r) throw std::runtime_error(std::string(r.error().message()));
     bool expired = false;
     for (const auto& f : opt.faults) expired = expired || f.name == "calibration_expired";
     cell->set_calibration(X, Y, calib_valid && !expired);

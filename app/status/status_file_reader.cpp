@@ -55,7 +55,7 @@ Expected<StatusFile, StatusReadError> parse_status_json(const std::string& body,
       if (!a.is_string()) throw std::runtime_error("an alarm is not a string");
       s.add_alarm(a.get<std::string>());
     }
-    if (j.contains("calibration") && j["calibration"].is_string())  // since issue 11
+    if (j.contains("calibration") && j["calibration"].is_string())  // older writers leave it out
       s.set_calibration(j["calibration"].get<std::string>());
     const json& c = need(j, "counters");
     s.carcasses_completed = num<std::uint64_t>(c, "carcasses_completed");

@@ -71,7 +71,7 @@ std::size_t format_status_json(const StatusSnapshot& s, const StatusMeta& m, cha
     o.str(s.alarms[i], kStatusAlarmSize);
   }
   o.put("],");
-  if (s.calibration[0] != '\0') {  // since issue 11; absent from older writers
+  if (s.calibration[0] != '\0') {  // absent from files of older writers
     o.key("calibration");
     o.str(s.calibration, sizeof s.calibration);
     o.put(',');

@@ -1,5 +1,7 @@
 #include "drivers/robot_link/robot_link.hpp"
 
+#include <algorithm>
+
 #include "drivers/robot_link/wire_pose.hpp"
 
 namespace ovicut::drivers {
@@ -40,15 +42,27 @@ RobotLink::RobotLink(const config::RobotLinkConfig& cfg, hal::CanBus& bus, Comma
   ids_.base = static_cast<std::uint32_t>(cfg.frame_base_id);
   ids_.node = static_cast<std::uint8_t>(cfg.node_id);
   if (path_capacity == 0) path_capacity = static_cast<std::size_t>(config::CapacityConfig{}.max_waypoints_per_cut);
-  if (path_capacity > static_cast<std::size_t>(kMaxWaypointsOnWire))
-    path_capacity = static_cast<std::size_t>(kMaxWaypointsOnWire);
-  path_.resize(path_capacity);
+  requested_capacity_ = path_capacity;
+  // Never more than the wire can index; configure() refuses the request then.
+  path_.resize(std::min(path_capacity, static_cast<std::size_t>(kMaxWaypointsOnWire)));
+}
+
+Expected<void, DriverError> RobotLink::configure() {
+  if (configured_) return {};
+  if (requested_capacity_ > static_cast<std::size_t>(kMaxWaypointsOnWire))
+    return unexpected(DriverError::make(
+        DriverErrorCode::Capacity, "capacity.max_waypoints_per_cut: %zu waypoints, the robot link carries at most %d",
+        requested_capacity_, kMaxWaypointsOnWire));
   // Only this link's robot-to-controller frames.
   const hal::CanFilter filters[] = {{ids_.id(Function::Ack), 0x7FF, false},
                                     {ids_.id(Function::Status), 0x7FF, false},
                                     {ids_.id(Function::PathAck), 0x7FF, false},
                                     {ids_.id(Function::Pose), 0x7FF, false}};
-  bus_.set_filters(filters);
+  if (!bus_.set_filters(filters))
+    return unexpected(DriverError::make(DriverErrorCode::Bus, "robot link node %d: the bus refused the receive filters",
+                                        cfg_.node_id));
+  configured_ = true;
+  return {};
 }
 
 bool RobotLink::transmit(const hal::CanFrame& f) {
@@ -345,6 +359,9 @@ void RobotLink::mark_lost() {
 }
 
 void RobotLink::step(hal::Nanos now) {
+  // Unconfigured: silent. No heartbeat goes out, so the robot's own watchdog
+  // holds it, and command() answers NotConnected.
+  if (!configured_) return;
   if (!started_) {
     started_ = true;
     start_ = last_status_ = now;

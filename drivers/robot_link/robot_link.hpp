@@ -33,8 +33,10 @@
 #include <span>
 #include <vector>
 
+#include "algo/base/expected.hpp"
 #include "algo/base/pose.hpp"
 #include "config/cell_config.hpp"
+#include "drivers/driver_error.hpp"
 #include "drivers/robot_link/protocol.hpp"
 #include "hal/can_bus.hpp"
 #include "hal/clock.hpp"
@@ -105,8 +107,13 @@ class RobotLink {
   // path_capacity: waypoints reserved (0: the config's default 400, see
   // CapacityConfig::max_waypoints_per_cut). `session`: 1..255, 0 derives it
   // from the first step's time. The bus and gate must outlive the link.
+  // Constructing does no bus I/O; configure() (start-up, once) sets the
+  // bus's receive filters and refuses a path capacity the wire cannot carry.
+  // Until it succeeds the link is silent (step() does nothing).
   RobotLink(const config::RobotLinkConfig& cfg, hal::CanBus& bus, CommandGate& gate, std::size_t path_capacity = 0,
             std::uint8_t session = 0);
+  Expected<void, DriverError> configure();
+  [[nodiscard]] bool configured() const { return configured_; }
 
   void step(hal::Nanos now);
 
@@ -165,7 +172,8 @@ class RobotLink {
   link::LinkIds ids_;
   std::uint8_t session_;
   hal::Nanos now_ = 0, start_ = 0, last_status_ = 0, next_hb_ = 0;
-  bool started_ = false, ever_status_ = false, hb_lost_ = false;
+  bool configured_ = false, started_ = false, ever_status_ = false, hb_lost_ = false;
+  std::size_t requested_capacity_ = 0;
   std::uint8_t hb_counter_ = 0, status_counter_ = 0;
   RobotStatus status_;
   LinkCounters counters_;

@@ -1,8 +1,6 @@
 #include "drivers/valve_terminal/valve_terminal.hpp"
 
 #include <array>
-#include <stdexcept>
-#include <string>
 
 #include "hal/linux/libmodbus_master.hpp"
 
@@ -10,15 +8,17 @@ namespace ovicut::drivers {
 namespace {
 
 template <std::size_t N, std::size_t K>
-void resolve(const TablePlan<N>& plan, const std::array<std::uint16_t, K>& addresses, std::array<std::size_t, K>& ix,
-             const char* what) {
+Expected<void, DriverError> resolve(const TablePlan<N>& plan, const std::array<std::uint16_t, K>& addresses,
+                                    std::array<std::size_t, K>& ix, const char* what) {
   for (std::size_t k = 0; k < K; ++k) {
     const auto at = plan.find(addresses[k]);
     if (!at)
-      throw std::invalid_argument("valve_terminal.map: " + std::string(what) + " address " +
-                                  std::to_string(addresses[k]) + " has no place in the exchange");
+      return unexpected(DriverError::make(DriverErrorCode::UnmappedAddress,
+                                          "valve_terminal.map: %s address %u has no place in the exchange", what,
+                                          static_cast<unsigned>(addresses[k])));
     ix[k] = *at;
   }
+  return {};
 }
 
 }  // namespace
@@ -32,12 +32,18 @@ ValveTerminal::ValveTerminal(hal::ModbusMaster& master, const config::ValveTermi
       clock_(clock),
       poll_(hal::ms_to_ns(cfg.poll_period_ms)),
       heartbeat_period_(hal::ms_to_ns(cfg.heartbeat_period_ms)),
-      stale_(hal::ms_to_ns(cfg.stale_ms)) {
-  const auto& m = cfg.map;
-  if (cfg.poll_period_ms <= 0 || cfg.heartbeat_period_ms <= 0 || cfg.stale_ms <= 0)
-    throw std::invalid_argument("valve_terminal: poll_period_ms, heartbeat_period_ms and stale_ms must be > 0");
-  if (cfg.heartbeat_period_ms >= 1000)
-    throw std::invalid_argument("valve_terminal: heartbeat_period_ms must be < 1000 (the terminal's watchdog is 1 s)");
+      stale_(hal::ms_to_ns(cfg.stale_ms)) {}
+
+Expected<void, DriverError> ValveTerminal::configure() {
+  if (configured_) return {};
+  const auto& m = cfg_.map;
+  if (cfg_.poll_period_ms <= 0 || cfg_.heartbeat_period_ms <= 0 || cfg_.stale_ms <= 0)
+    return unexpected(DriverError::make(
+        DriverErrorCode::BadSetting, "valve_terminal: poll_period_ms, heartbeat_period_ms and stale_ms must be > 0"));
+  if (cfg_.heartbeat_period_ms >= 1000)
+    return unexpected(
+        DriverError::make(DriverErrorCode::BadSetting,
+                          "valve_terminal: heartbeat_period_ms must be < 1000 (the terminal's watchdog is 1 s)"));
   const std::array<std::uint16_t, kDiSignals> di{m.clamp1_closed,   m.clamp1_opened, m.clamp2_closed, m.clamp2_opened,
                                                  m.carcass_present, m.estop_ok,      m.guard_ok,      m.cutter_running};
   const std::array<std::uint16_t, kIrSignals> ir{m.supply_pressure, m.clamp1_pressure, m.clamp2_pressure};
@@ -47,22 +53,28 @@ ValveTerminal::ValveTerminal(hal::ModbusMaster& master, const config::ValveTermi
   for (auto a : ir) (void)ir_plan_.add(a);
   for (auto a : coil) (void)coil_plan_.add(a);
   if (!di_plan_.build(false) || !ir_plan_.build(false))
-    throw std::invalid_argument("valve_terminal.map: more inputs than the exchange holds");
-  if (!coil_plan_.build(true)) throw std::invalid_argument("valve_terminal.map: two coils share one address");
+    return unexpected(
+        DriverError::make(DriverErrorCode::Capacity, "valve_terminal.map: more inputs than the exchange holds"));
+  if (!coil_plan_.build(true))
+    return unexpected(
+        DriverError::make(DriverErrorCode::AddressClash, "valve_terminal.map: two coils share one address"));
   // Every signal's position in the exchange, resolved once: the cycle never
   // looks an address up, and an address without a position stops start-up.
-  resolve(di_plan_, di, di_ix_, "input");
-  resolve(ir_plan_, ir, ir_ix_, "input register");
-  resolve(coil_plan_, coil, coil_ix_, "coil");
+  if (auto r = resolve(di_plan_, di, di_ix_, "input"); !r) return r;
+  if (auto r = resolve(ir_plan_, ir, ir_ix_, "input register"); !r) return r;
+  if (auto r = resolve(coil_plan_, coil, coil_ix_, "coil"); !r) return r;
   if (read_carcass_id_ && carcass_register_ == m.heartbeat)
-    throw std::invalid_argument("carcass_id.register_address: is the heartbeat register");
-  master_.set_response_timeout(hal::ms_to_ns(cfg.response_timeout_ms));
+    return unexpected(
+        DriverError::make(DriverErrorCode::AddressClash, "carcass_id.register_address: is the heartbeat register"));
+  master_.set_response_timeout(hal::ms_to_ns(cfg_.response_timeout_ms));
+  configured_ = true;
+  return {};
 }
 
 ValveTerminal::~ValveTerminal() { stop_thread(); }
 
 bool ValveTerminal::start_thread() {
-  if (running_.load()) return false;
+  if (!configured_ || running_.load()) return false;
   stop_.store(false);
   out_seq_seen_ = out_.sequence();
   out_seq_since_ = clock_.now();
@@ -86,7 +98,10 @@ void ValveTerminal::thread_main() {
   }
 }
 
-hal::ModbusStatus ValveTerminal::exchange_once(hal::Nanos now) { return exchange(now, false); }
+hal::ModbusStatus ValveTerminal::exchange_once(hal::Nanos now) {
+  if (!configured_) return unexpected(hal::ModbusError::invalid_argument());
+  return exchange(now, false);
+}
 
 VtInputs ValveTerminal::inputs() const {
   VtInputs v{};

@@ -27,15 +27,22 @@
 // stale_ms by the injected clock. Outputs are levels: after a reconnect the
 // coils get the cycle's current outputs, never a replay of an old pulse.
 //
-// Memory: everything at construction (start_thread creates the thread); an
-// exchange allocates nothing. Construction throws std::invalid_argument for
-// a map the driver cannot serve (two coils on one address, the carcass-id
-// register on the heartbeat register) - start-up only.
+// Lifecycle (drivers/driver_error.hpp): the constructor stores the
+// configuration and does nothing else; configure() refuses a map the driver
+// cannot serve (an address with no place in the exchange, two coils on one
+// address, the carcass-id register on the heartbeat register, bad periods)
+// and sets the master's response timeout. Until it succeeds, start_thread()
+// answers false and exchange_once() an InvalidArgument error.
+//
+// Memory: everything at construction and configure() (start_thread creates
+// the thread); an exchange allocates nothing.
 #include <atomic>
 #include <cstdint>
 #include <thread>
 
+#include "algo/base/expected.hpp"
 #include "config/cell_config.hpp"
+#include "drivers/driver_error.hpp"
 #include "drivers/valve_terminal/process_image.hpp"
 #include "drivers/valve_terminal/seqlock.hpp"
 #include "drivers/valve_terminal/table_plan.hpp"
@@ -63,13 +70,17 @@ class ValveTerminal {
   ValveTerminal(const ValveTerminal&) = delete;
   ValveTerminal& operator=(const ValveTerminal&) = delete;
 
+  // Start-up, once: check the map and the periods (see above).
+  Expected<void, DriverError> configure();
+
   // Thread mode. start_thread() returns false if the thread is already running.
   bool start_thread();
   // Bounded: returns within one poll period plus one request (<= ~2 timeouts).
   void stop_thread();
   [[nodiscard]] bool running() const { return running_.load(std::memory_order_acquire); }
 
-  // Lockstep mode: one exchange now; returns its first error, if any.
+  // Lockstep mode: one exchange now (the driver's step); returns its first
+  // error, if any.
   hal::ModbusStatus exchange_once(hal::Nanos now);
 
   // Either mode, any thread, non-blocking.
@@ -90,6 +101,7 @@ class ValveTerminal {
   std::uint16_t carcass_register_;
   const hal::Clock& clock_;
   hal::Nanos poll_, heartbeat_period_, stale_;
+  bool configured_ = false;
 
   static constexpr std::size_t kDiSignals = 8, kIrSignals = 3, kCoilSignals = 5;
   TablePlan<kDiSignals> di_plan_;

@@ -44,7 +44,7 @@ void SocketCanBus::close() {
   ring_count_ = 0;
 }
 
-Expected<void, SocketCanError> SocketCanBus::open() {
+Expected<void, OsError> SocketCanBus::open() {
   close();
   auto fail = [this](const char* what) {
     last_error_ = {errno, what};
@@ -87,7 +87,7 @@ Expected<void, SocketCanError> SocketCanBus::open() {
   return {};
 }
 
-Expected<void, SocketCanError> SocketCanBus::apply_filters() {
+Expected<void, OsError> SocketCanBus::apply_filters() {
   if (fd_ < 0) return {};
   std::array<can_filter, kMaxCanFilters> k{};
   for (std::size_t i = 0; i < n_filters_; ++i) {

@@ -27,6 +27,7 @@
 
 #include "algo/base/expected.hpp"
 #include "hal/can_bus.hpp"
+#include "hal/os_error.hpp"
 #include "hal/clock.hpp"
 
 namespace ovicut::hal {
@@ -39,11 +40,6 @@ struct SocketCanOptions {
   bool receive_own = false;  // CAN_RAW_RECV_OWN_MSGS (tests)
 };
 
-struct SocketCanError {
-  int err = 0;            // errno
-  const char* what = "";  // the call that failed
-};
-
 class SocketCanBus final : public CanBus {
  public:
   SocketCanBus(SocketCanOptions options, const Clock& clock);
@@ -52,7 +48,7 @@ class SocketCanBus final : public CanBus {
   SocketCanBus& operator=(const SocketCanBus&) = delete;
 
   // Open the socket. Call once at start-up; also usable after close().
-  Expected<void, SocketCanError> open();
+  Expected<void, OsError> open();
   void close();
 
   [[nodiscard]] SendResult send(const CanFrame& frame) override;
@@ -69,7 +65,7 @@ class SocketCanBus final : public CanBus {
   bool wait_readable(int timeout_ms);
   [[nodiscard]] int fd() const { return fd_; }
   [[nodiscard]] std::size_t tx_pending() const { return ring_count_; }
-  [[nodiscard]] const SocketCanError& last_error() const { return last_error_; }
+  [[nodiscard]] const OsError& last_error() const { return last_error_; }
 
  private:
   enum class WriteResult { Ok, Full, Down, Failed };
@@ -77,7 +73,7 @@ class SocketCanBus final : public CanBus {
   void flush_ring();
   void link_lost(int err, const char* what);
   void try_reopen();
-  Expected<void, SocketCanError> apply_filters();
+  Expected<void, OsError> apply_filters();
 
   SocketCanOptions opt_;
   const Clock& clock_;
@@ -86,7 +82,7 @@ class SocketCanBus final : public CanBus {
   bool opened_once_ = false;
   BusState state_ = BusState::ErrorActive;
   CanCounters counters_;
-  SocketCanError last_error_;
+  OsError last_error_;
   std::vector<CanFrame> ring_;  // sized at construction
   std::size_t ring_head_ = 0, ring_count_ = 0;
   std::array<CanFilter, kMaxCanFilters> filters_{};

@@ -80,16 +80,16 @@ void UdpCanBus::close() {
   fd_ = -1;
 }
 
-Expected<void, UdpCanError> UdpCanBus::open(std::string_view local, std::string_view remote) {
+Expected<void, OsError> UdpCanBus::open(std::string_view local, std::string_view remote) {
   close();
   std::uint32_t la = 0;
   std::uint16_t lp = 0;
-  if (!parse_endpoint(local, la, lp)) return unexpected(UdpCanError{EINVAL, "local address (127.x.x.x:PORT)"});
+  if (!parse_endpoint(local, la, lp)) return unexpected(OsError{EINVAL, "local address (127.x.x.x:PORT)"});
   if (!parse_endpoint(remote, peer_addr_, peer_port_))
-    return unexpected(UdpCanError{EINVAL, "remote address (127.x.x.x:PORT)"});
+    return unexpected(OsError{EINVAL, "remote address (127.x.x.x:PORT)"});
   peer_known_ = peer_port_ != 0;
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) return unexpected(UdpCanError{errno, "socket"});
+  if (fd_ < 0) return unexpected(OsError{errno, "socket"});
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_addr.s_addr = la;
@@ -97,7 +97,7 @@ Expected<void, UdpCanError> UdpCanBus::open(std::string_view local, std::string_
   if (bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) < 0) {
     const int e = errno;
     close();
-    return unexpected(UdpCanError{e, "bind"});
+    return unexpected(OsError{e, "bind"});
   }
   socklen_t len = sizeof a;
   getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);

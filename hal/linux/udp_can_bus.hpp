@@ -24,16 +24,12 @@
 
 #include "algo/base/expected.hpp"
 #include "hal/can_bus.hpp"
+#include "hal/os_error.hpp"
 #include "hal/clock.hpp"
 
 namespace ovicut::hal {
 
 constexpr std::size_t kUdpCanDatagramSize = 24;
-
-struct UdpCanError {
-  int err = 0;
-  const char* what = "";
-};
 
 // Datagram codec (pure; used by the bus and the fuzz tests).
 void encode_udp_can(const hal::CanFrame& f, std::uint32_t counter, std::uint8_t* out24);
@@ -48,7 +44,7 @@ class UdpCanBus final : public hal::CanBus {
   UdpCanBus& operator=(const UdpCanBus&) = delete;
 
   // local, remote: "HOST:PORT" with HOST in 127.0.0.0/8.
-  Expected<void, UdpCanError> open(std::string_view local, std::string_view remote);
+  Expected<void, OsError> open(std::string_view local, std::string_view remote);
   void close();
   [[nodiscard]] std::uint16_t local_port() const { return local_port_; }
   [[nodiscard]] bool peer_known() const { return peer_known_; }

@@ -79,7 +79,7 @@ class CarcassModel {
   static CarcassModel random(std::uint64_t seed);
   static CarcassModel nominal();  // mid-envelope, yaw 0
   // The second, independent shape family (see CarcassParams::family) over
-  // the same envelope, with the wider variation of issue 10: foreleg slope
+  // the same envelope, with a wider variation (docs/planning.md): foreleg slope
   // 5..40 deg, foreleg length 230..330 mm, tip radius 20..25 mm, yaw +-6 deg.
   static CarcassModel random_family2(std::uint64_t seed);
   explicit CarcassModel(const CarcassParams& p);

@@ -8,7 +8,7 @@
 
 namespace ovicut::sim {
 
-// RT is not in cell.md's table: retract before park (issue 11), the cutting
+// RT is not in cell.md's table: retract before park (docs/cell.md), the cutting
 // robot stopped with its blade in the carcass leaves it only by a Retract.
 enum class PlantRule : std::uint8_t { I1, I2, I3, I4, I5, I6, I7, I8, I9, C1, RT };
 inline constexpr std::size_t kPlantRuleCount = 11;

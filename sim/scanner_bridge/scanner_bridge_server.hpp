@@ -1,7 +1,7 @@
 #pragma once
 // ScannerBridgeServer: the scanner bridge's side of the scanner link
 // (docs/scanner-link.md) as a real TCP server on 127.0.0.1 only, for the
-// tests of hal::TcpScanner. SCAN <seq> is answered with the cloud the cloud
+// tests of drivers::ScannerLink. SCAN <seq> is answered with the cloud the cloud
 // source gives, TARGET <seq> with the set target pose.
 //
 // - start(): binds 127.0.0.1:port (0: the kernel picks a free one, returned),

@@ -1,4 +1,4 @@
-// Issue 12: 5-fold cross-validation on the real AXB = YCZ sets of
+// 5-fold cross-validation on the real AXB = YCZ sets of
 // ../shared/data/calib (no ground truth). Fit on 4/5 of the samples (sample i
 // is in fold i mod 5), predict (AXB)^-1 YCZ on the held-out fifth; `robust`
 // (noise estimated from the data) must predict better than plain joint least

@@ -1,4 +1,4 @@
-// Issue 12: parity with the maximum-likelihood estimate in ctest (the
+// Parity with the maximum-likelihood estimate in ctest (the
 // benchmark has the full table). Simulated cells, n = 50, 0.05 deg / 0.1 mm
 // per pose; robust with its prior right, 10x too small and 10x too large
 // (the noise is estimated from the data); clean and with 10 % gross

@@ -1,4 +1,4 @@
-// Issue 12: the noise levels estimated with X, Y, Z, outliers judged against
+// The noise levels estimated with X, Y, Z, outliers judged against
 // them, and the model check that says when the residuals do not fit.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Plain joint least squares on AXB = YCZ, the reference issue 12 compares
+// Plain joint least squares on AXB = YCZ, the reference docs/calibration.md compares
 // `robust` against on real data. Written independently of the solver (own
 // SO(3) maps via Eigen::AngleAxis, numeric Jacobians, dynamic matrices): 18
 // parameters, per sample the residual [log(R_P^T R_Q) / s_r ; (t_Q - t_P) /

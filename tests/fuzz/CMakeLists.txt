@@ -38,7 +38,7 @@ fuzz_lib(fuzz_lib_config SOURCES config/loader.cpp config/toml_section.cpp confi
 target_sources(fuzz_lib_config PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/embedded_sim_config.cpp)
 fuzz_lib(fuzz_lib_journal SOURCES app/journal/journal_format.cpp app/journal/journal_reader.cpp
   app/journal/journal_record.cpp)
-fuzz_lib(fuzz_lib_scanner SOURCES hal/linux/scanner_wire.cpp)
+fuzz_lib(fuzz_lib_scanner SOURCES drivers/scanner_link/scanner_wire.cpp)
 fuzz_lib(fuzz_lib_modbus SOURCES hal/clock.cpp hal/linux/libmodbus_master.cpp
   drivers/valve_terminal/valve_terminal.cpp LINKS PkgConfig::MODBUS Threads::Threads)
 fuzz_lib(fuzz_lib_can SOURCES drivers/robot_link/crc.cpp drivers/robot_link/protocol.cpp

@@ -33,7 +33,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if ((data[0] & 1) != 0) carcass.source = ovicut::config::CarcassIdSource::Register;
   ovicut::hal::LibmodbusMaster master(ovicut::drivers::libmodbus_options(cfg), clock);
   ovicut::drivers::ValveTerminal vt(master, cfg, carcass, clock);
-  master.adopt_socket(sv[0]);  // the master closes it (failure or close())
+  if (!vt.configure()) std::abort();  // the default map always configures
+  master.adopt_socket(sv[0]);         // the master closes it (failure or close())
   const auto status = vt.exchange_once(clock.now());
   const auto in = vt.inputs();
   if (static_cast<bool>(status) != in.valid) std::abort();

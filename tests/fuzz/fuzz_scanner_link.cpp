@@ -1,4 +1,4 @@
-// libFuzzer target: the scanner link's replies (hal/linux/scanner_wire.hpp,
+// libFuzzer target: the scanner link's replies (drivers/scanner_link/scanner_wire.hpp,
 // docs/scanner-link.md). Byte 0 picks the request (SCAN or TARGET, seq 7);
 // the rest is what the bridge sent: a header, then the payload. The judged
 // verdict must be consistent with the header, and a target pose accepted
@@ -8,9 +8,9 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "hal/linux/scanner_wire.hpp"
+#include "drivers/scanner_link/scanner_wire.hpp"
 
-namespace wire = ovicut::hal::scanner_wire;
+namespace wire = ovicut::drivers::scanner_wire;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1 + wire::kHeaderBytes) return 0;

@@ -66,7 +66,9 @@ TEST(NoAlloc, LibmodbusExchangeOverLoopbackInLockstep) {
   hal::SystemClock clock;
   hal::LibmodbusMaster master(drivers::libmodbus_options(cfg.valve_terminal), clock);
   drivers::ValveTerminal vt(master, cfg.valve_terminal, cfg.carcass_id, clock);
-  ASSERT_TRUE(vt.exchange_once(clock.now()));  // connects (start-up)
+  ASSERT_TRUE(vt.configure().has_value());
+  const auto first = vt.exchange_once(clock.now());  // connects (start-up)
+  ASSERT_TRUE(first) << hal::to_string(first.error().kind);
   drivers::VtOutputs out;
   std::size_t n = 0;
   int ok = 0;
@@ -94,6 +96,7 @@ TEST(NoAlloc, ThreadModeWhileTheCycleRuns) {
   hal::SystemClock clock;
   hal::LibmodbusMaster master(drivers::libmodbus_options(cfg.valve_terminal), clock);
   drivers::ValveTerminal vt(master, cfg.valve_terminal, cfg.carcass_id, clock);
+  ASSERT_TRUE(vt.configure().has_value());
   drivers::ClampBank bank(cfg.valve_terminal);
   drivers::SafetyInputs safety(cfg.safety);
   ASSERT_TRUE(vt.start_thread());

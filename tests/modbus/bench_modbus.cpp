@@ -74,6 +74,7 @@ BENCHMARK(BM_WriteCoils)->UseRealTime()->MinTime(2.0);
 void BM_ValveTerminalExchange(benchmark::State& state) {
   Loopback lb;
   drivers::ValveTerminal vt(*lb.master, lb.cfg.valve_terminal, lb.cfg.carcass_id, lb.clock);
+  if (!vt.configure()) state.SkipWithError("valve terminal: configure failed");
   run(state, lb, [&] { return vt.exchange_once(lb.clock.now()).has_value(); });
 }
 BENCHMARK(BM_ValveTerminalExchange)->UseRealTime()->MinTime(2.0);

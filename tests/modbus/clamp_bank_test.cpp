@@ -389,6 +389,7 @@ TEST(ClampBankTcp, ClosesAndTimesOutAStuckClampOverLoopback) {
   hal::LibmodbusMaster master(drivers::libmodbus_options(cfg.valve_terminal), clock);
   drivers::ValveTerminal vt(master, cfg.valve_terminal, cfg.carcass_id, clock);
   drivers::ClampBank bank(cfg.valve_terminal);
+  ASSERT_TRUE(vt.configure().has_value());
   ASSERT_TRUE(vt.start_thread());
   drivers::VtOutputs out;
   int i5 = 0;

@@ -5,6 +5,8 @@
 // outputs; the model counts I5 on the coils it receives.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "config/cell_config.hpp"
 #include "drivers/clamp_bank/clamp_bank.hpp"
 #include "drivers/safety/safety_inputs.hpp"
@@ -22,7 +24,10 @@ struct SimRig {
         master(model),
         vt(master, cfg.valve_terminal, cfg.carcass_id, clock),
         bank(cfg.valve_terminal),
-        safety(cfg.safety) {}
+        safety(cfg.safety) {
+    // A rig whose map does not configure would test nothing: stop here.
+    if (!vt.configure()) std::abort();
+  }
 
   static constexpr hal::Nanos kPeriod = hal::ms_to_ns(4);
 

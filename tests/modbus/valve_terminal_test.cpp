@@ -29,6 +29,7 @@ class VtThread : public ::testing::Test {
     cfg_.valve_terminal.reconnect_max_ms = 300;
     master_ = std::make_unique<hal::LibmodbusMaster>(drivers::libmodbus_options(cfg_.valve_terminal), clock_);
     vt_ = std::make_unique<drivers::ValveTerminal>(*master_, cfg_.valve_terminal, cfg_.carcass_id, clock_);
+    ASSERT_TRUE(vt_->configure().has_value());
     ASSERT_TRUE(vt_->start_thread());
     ASSERT_FALSE(vt_->start_thread()) << "one I/O thread only";
   }
@@ -185,11 +186,30 @@ TEST(VtConfig, RefusesAMapItCannotServe) {
   sim::VirtualModbusMaster master(model);
   auto bad = cfg.valve_terminal;
   bad.map.cutter_on = bad.map.clamp1_close;
-  EXPECT_THROW(drivers::ValveTerminal(master, bad, cfg.carcass_id, clock), std::invalid_argument);
+  drivers::ValveTerminal clash(master, bad, cfg.carcass_id, clock);  // constructing never fails
+  const auto r1 = clash.configure();
+  ASSERT_FALSE(r1.has_value());
+  EXPECT_EQ(r1.error().code, drivers::DriverErrorCode::AddressClash);
+  EXPECT_EQ(r1.error().message(), "valve_terminal.map: two coils share one address");
+  EXPECT_FALSE(clash.start_thread()) << "an unconfigured driver starts no I/O";
+  EXPECT_FALSE(clash.exchange_once(0).has_value());
+  EXPECT_EQ(master.requests(), 0u) << "nothing went to the terminal";
   auto id = cfg.carcass_id;
   id.source = config::CarcassIdSource::Register;
   id.register_address = cfg.valve_terminal.map.heartbeat;
-  EXPECT_THROW(drivers::ValveTerminal(master, cfg.valve_terminal, id, clock), std::invalid_argument);
+  drivers::ValveTerminal on_heartbeat(master, cfg.valve_terminal, id, clock);
+  const auto r2 = on_heartbeat.configure();
+  ASSERT_FALSE(r2.has_value());
+  EXPECT_EQ(r2.error().message(), "carcass_id.register_address: is the heartbeat register");
+  auto slow = cfg.valve_terminal;
+  slow.heartbeat_period_ms = 1000;
+  drivers::ValveTerminal too_slow(master, slow, cfg.carcass_id, clock);
+  const auto r3 = too_slow.configure();
+  ASSERT_FALSE(r3.has_value());
+  EXPECT_EQ(r3.error().code, drivers::DriverErrorCode::BadSetting);
+  drivers::ValveTerminal good(master, cfg.valve_terminal, cfg.carcass_id, clock);
+  EXPECT_TRUE(good.configure().has_value());
+  EXPECT_TRUE(good.exchange_once(0).has_value());
 }
 
 TEST(VtLockstep, RemappedAddressesAreHonoured) {

@@ -1,5 +1,5 @@
 #pragma once
-// The accuracy harness (issue 10): one simulated carcass of a shape family
+// The accuracy harness: one simulated carcass of a shape family
 // at a scanner noise, planned from its scans, measured against the truth by
 // the spec's definitions on its visible, noise-free surface
 // (sim/scanner/visible_truth.hpp, which shares no code with the planner).

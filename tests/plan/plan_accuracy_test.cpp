@@ -1,4 +1,4 @@
-// The accuracy harness of issue 10: both shape families of sim/carcass at
+// The accuracy harness: both shape families of sim/carcass at
 // 0.1 and 0.3 mm scanner noise, planned and measured against the truth by
 // the spec's definitions on the visible noise-free surface (accuracy.hpp).
 // CI runs a fixed few seeds per family and noise; the full run (docs/planning.md):
@@ -32,7 +32,7 @@ struct Case {
   double noise;
 };
 
-// The goals of issue 10 (measured numbers: docs/planning.md).
+// The goals, and the measured numbers: docs/planning.md.
 constexpr double kLandmarkMm = 1.0, kPlaneMm = 1.0, kPathMm = 1.5;
 constexpr double kFamily2ForelegMm = 1.3;
 

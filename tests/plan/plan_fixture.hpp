@@ -1,6 +1,6 @@
 #pragma once
 // Shared set-up of the planner's tests: the embedded sim configuration and
-// an in-memory merge of simulated scans (the same algo calls as ScanMerger,
+// an in-memory merge of simulated scans (merge_carcass_scan, as ScanMerger,
 // without the files).
 #include "algo/cloud/merge.hpp"
 #include "algo/cloud/voxel_grid.hpp"
@@ -23,10 +23,9 @@ inline std::size_t merge_set(const config::CellConfig& cfg, const sim::ScanSet& 
   cloud::MergeCounts counts;
   cloud::CropSet crop;
   app::crop_set_from_config(cfg, crop);
-  for (std::size_t i = 0; i < set.clouds.size(); ++i) {
-    const cloud::RigidF M = cloud::to_float(cloud::scan_to_base(cfg.sim.true_Y, set.flange[i], cfg.sim.true_X));
-    cloud::merge_scan(M, crop, set.clouds[i].points(), grid, counts);
-  }
+  for (std::size_t i = 0; i < set.clouds.size(); ++i)
+    cloud::merge_carcass_scan(cfg.sim.true_Y, set.flange[i], cfg.sim.true_X, crop, set.clouds[i].points(), grid,
+                              counts);
   return counts.in;
 }
 

@@ -1,4 +1,4 @@
-// Metamorphic tests of the planner (issue 10): relations between plans that
+// Metamorphic tests of the planner: relations between plans that
 // need no truth. Moving the whole cloud moves the plan the same way; half
 // the points, strays and holes away from the landmarks, or the scans in
 // reverse order change nothing beyond 0.5 mm.
@@ -14,7 +14,7 @@
 namespace ovicut {
 namespace {
 
-// The goal of issue 10 is 0.5 mm for every relation. Reversed scan order,
+// The goal (docs/planning.md) is 0.5 mm for every relation. Reversed scan order,
 // strays and holes meet it. Moving the cloud (translate and yaw) and dropping
 // half the points do not yet (measured, docs/planning.md): the centre line
 // moves by up to 2.1 mm (area cells on the fixed grid), z_foreleg by up to

@@ -201,8 +201,8 @@ TEST(PlanSimRefusals, EachSaysWhich) {
                         cloud::Point(5000, 5000, static_cast<float>(t.z_neck + 500))});
     cloud::MergeCounts counts;
     for (std::size_t i = 0; i < set.clouds.size(); ++i)
-      cloud::merge_scan(cloud::to_float(cloud::scan_to_base(cfg.sim.true_Y, set.flange[i], cfg.sim.true_X)), crop,
-                        set.clouds[i].points(), g2, counts);
+      cloud::merge_carcass_scan(cfg.sim.true_Y, set.flange[i], cfg.sim.true_X, crop, set.clouds[i].points(), g2,
+                                counts);
     auto planner = std::make_unique<plan::Planner>(p);
     planner->prepare(g2);
     auto r = planner->plan(counts.in);

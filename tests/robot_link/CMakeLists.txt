@@ -5,6 +5,7 @@ ovicut_test(robot_link_codec_test SOURCES codec_test.cpp fuzz_test.cpp golden_fr
 ovicut_test(socketcan_error_test SOURCES socketcan_error_test.cpp LINKS ovicut_hal LABELS unit)
 ovicut_test(virtual_can_bus_test SOURCES virtual_can_bus_test.cpp LINKS ${RL_LINKS} ovicut_test_support LABELS unit)
 ovicut_test(robot_link_sim_test SOURCES robot_link_sim_test.cpp robot_link_faults_test.cpp LINKS ${RL_LINKS} LABELS sim)
+ovicut_test(robot_link_lifecycle_test SOURCES robot_link_lifecycle_test.cpp LINKS ${RL_LINKS} LABELS unit)
 ovicut_test(robot_link_alloc_test SOURCES robot_link_alloc_test.cpp LINKS ${RL_LINKS} ovicut_test_support LABELS sim)
 
 # The programs the qemu guest runs (a busybox initramfs, no shared libraries)
@@ -20,6 +21,7 @@ add_library(ovicut_can_standalone STATIC
   ${PROJECT_SOURCE_DIR}/drivers/robot_link/protocol.cpp
   ${PROJECT_SOURCE_DIR}/drivers/robot_link/wire_pose.cpp
   ${PROJECT_SOURCE_DIR}/drivers/robot_link/robot_link.cpp
+  ${PROJECT_SOURCE_DIR}/drivers/driver_error.cpp
   ${PROJECT_SOURCE_DIR}/hal/linux/udp_can_bus.cpp
   ${PROJECT_SOURCE_DIR}/sim/can/virtual_can_bus.cpp
   ${PROJECT_SOURCE_DIR}/sim/robot/robot_simulator.cpp

@@ -26,6 +26,10 @@ int main(int argc, char** argv) {
   const double seconds = test::arg_double(argc, argv, "--seconds", 60);
   AllowAll gate;
   drivers::RobotLink link(test::link_config(), *t.bus, gate);
+  if (!link.configure()) {
+    std::fprintf(stderr, "controller_program: the link does not configure\n");
+    return 1;
+  }
   const hal::Nanos start = clock.now();
   bool over = false;
   hal::Nanos bump = 0;

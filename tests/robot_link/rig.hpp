@@ -2,6 +2,7 @@
 // The in-process test rig: RobotLink (endpoint 0) and RobotSimulator
 // (endpoint 1) on a VirtualCanBus, plus a spy (endpoint 2) that records every
 // frame and can inject its own; time is a ManualClock moved 1 ms per tick.
+#include <cstdlib>
 #include <functional>
 #include <vector>
 
@@ -34,6 +35,7 @@ struct Rig {
         link(link_config(), bus.endpoint(0), gate, 400, 0x5A),
         robot(rcfg, bus.endpoint(1)),
         spy(bus.endpoint(2)) {
+    if (!link.configure()) std::abort();  // a rig that cannot configure tests nothing
     seen.reserve(200000);
   }
 

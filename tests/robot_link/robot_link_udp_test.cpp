@@ -56,6 +56,7 @@ TEST(RobotLinkUdp, EveryCommandAcrossTwoProcesses) {
     bool permit(const drivers::RobotLink&, drivers::RobotCommand, int) override { return true; }
   } gate;
   drivers::RobotLink link(link_config(), bus, gate);
+  ASSERT_TRUE(link.configure().has_value());
   const hal::Nanos start = clock.now();
   hal::Nanos bump = 0;
   auto tick = [&] {

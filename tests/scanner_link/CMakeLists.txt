@@ -1,6 +1,6 @@
-# Scanner link: hal::TcpScanner against the scanner-bridge simulator (a real
+# Scanner link: drivers::ScannerLink against the scanner-bridge simulator (a real
 # TCP server on 127.0.0.1, ephemeral ports).
-set(SCANNER_LINK_LIBS ovicut_sim ovicut_hal ovicut_algo)
+set(SCANNER_LINK_LIBS ovicut_sim ovicut_drivers ovicut_hal ovicut_algo)
 
 # The allocation counter lives in tests/support; a build that leaves that area
 # out (OVICUT_TEST_AREAS) gets it added here.

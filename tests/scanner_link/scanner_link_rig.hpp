@@ -8,13 +8,14 @@
 #include <thread>
 #include <vector>
 
-#include "hal/linux/tcp_scanner.hpp"
+#include "drivers/scanner_link/scanner_link.hpp"
+#include "hal/clock.hpp"
 #include "sim/scanner_bridge/scanner_bridge_server.hpp"
 
 namespace ovicut::test {
 
-inline hal::TcpScannerOptions fast_options(std::uint16_t port, int timeout_ms = 400) {
-  hal::TcpScannerOptions o;
+inline drivers::ScannerLinkOptions fast_options(std::uint16_t port, int timeout_ms = 400) {
+  drivers::ScannerLinkOptions o;
   o.host = "127.0.0.1";
   o.port = port;
   o.timeout = hal::ms_to_ns(timeout_ms);
@@ -22,6 +23,18 @@ inline hal::TcpScannerOptions fast_options(std::uint16_t port, int timeout_ms = 
   o.reconnect_max = hal::ms_to_ns(80);
   return o;
 }
+
+inline const hal::Clock& wall_clock() {
+  static const hal::SystemClock clock;
+  return clock;
+}
+
+// A scanner link on the wall clock, configured (its I/O thread running).
+struct ConfiguredLink : drivers::ScannerLink {
+  explicit ConfiguredLink(const drivers::ScannerLinkOptions& o) : drivers::ScannerLink(o, wall_clock()) {
+    EXPECT_TRUE(configure().has_value()) << "the scanner link does not configure";
+  }
+};
 
 // Point i of a test cloud: distinct, exactly representable values.
 inline cloud::Point test_point(std::size_t i) {

@@ -16,7 +16,7 @@ TEST(ScannerLinkAllocation, NoneOnTheCallingThread) {
   ASSERT_TRUE(p) << std::strerror(p.error());
   server.set_cloud_source(test::cloud_of(20000));
   server.set_target(Pose{});
-  hal::TcpScanner scanner(test::fast_options(*p));
+  test::ConfiguredLink scanner(test::fast_options(*p));
   cloud::PointCloud cloud(20000);
   cloud::PointCloud small(10);
   ASSERT_EQ(test::scan_once(scanner, cloud), hal::ScanState::Ready);  // connected, warm

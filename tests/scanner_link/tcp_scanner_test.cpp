@@ -1,4 +1,4 @@
-// hal::TcpScanner against the scanner-bridge simulator on 127.0.0.1: round
+// drivers::ScannerLink against the scanner-bridge simulator on 127.0.0.1: round
 // trips, capacity, timeout, protocol faults and reconnection.
 #include <gtest/gtest.h>
 
@@ -9,9 +9,10 @@
 #include "scanner_link_rig.hpp"
 
 using namespace ovicut;
-using hal::ScanError;
+using drivers::ScanError;
 using hal::ScanState;
 using test::cloud_of;
+using test::ConfiguredLink;
 using test::fast_options;
 using test::scan_once;
 using test::test_point;
@@ -25,7 +26,7 @@ class ScannerLink : public ::testing::Test {
     auto p = server.start();
     ASSERT_TRUE(p) << "cannot start the bridge simulator: " << std::strerror(p.error());
     server.set_cloud_source(cloud_of(1000));
-    scanner = std::make_unique<hal::TcpScanner>(fast_options(*p));
+    scanner = std::make_unique<ConfiguredLink>(fast_options(*p));
   }
 
   void expect_cloud(const cloud::PointCloud& c, std::size_t n) {
@@ -34,7 +35,7 @@ class ScannerLink : public ::testing::Test {
   }
 
   sim::ScannerBridgeServer server;
-  std::unique_ptr<hal::TcpScanner> scanner;
+  std::unique_ptr<drivers::ScannerLink> scanner;
   cloud::PointCloud cloud{5000};
 };
 
@@ -42,7 +43,7 @@ TEST_F(ScannerLink, CloudRoundTripPointForPoint) {
   ASSERT_TRUE(scanner->trigger(cloud));
   EXPECT_FALSE(scanner->trigger(cloud)) << "busy";
   EXPECT_FALSE(scanner->trigger_target()) << "busy";
-  ASSERT_EQ(wait_done(*scanner), ScanState::Ready) << hal::to_string(scanner->last_error());
+  ASSERT_EQ(wait_done(*scanner), ScanState::Ready) << drivers::to_string(scanner->last_error());
   expect_cloud(cloud, 1000);
   EXPECT_EQ(cloud.capacity(), 5000u);
   scanner->acknowledge();
@@ -58,7 +59,7 @@ TEST_F(ScannerLink, CloudRoundTripPointForPoint) {
 TEST_F(ScannerLink, LargeCloudRoundTrip) {
   cloud::PointCloud big(300000);
   server.set_cloud_source(cloud_of(300000));
-  EXPECT_EQ(scan_once(*scanner, big), ScanState::Ready) << hal::to_string(scanner->last_error());
+  EXPECT_EQ(scan_once(*scanner, big), ScanState::Ready) << drivers::to_string(scanner->last_error());
   expect_cloud(big, 300000);
 }
 
@@ -68,7 +69,7 @@ TEST_F(ScannerLink, TargetPoseRoundTrip) {
   B.t = Vec3(12.5, -40.25, 655.125);
   server.set_target(B);
   ASSERT_TRUE(scanner->trigger_target());
-  ASSERT_EQ(wait_done(*scanner), ScanState::Ready) << hal::to_string(scanner->last_error());
+  ASSERT_EQ(wait_done(*scanner), ScanState::Ready) << drivers::to_string(scanner->last_error());
   EXPECT_EQ(scanner->target().R, B.R);  // float64 on the wire: bit for bit
   EXPECT_EQ(scanner->target().t, B.t);
   scanner->acknowledge();
@@ -104,7 +105,7 @@ TEST_F(ScannerLink, TimeoutFailsThenWorks) {
   EXPECT_EQ(scanner->last_error(), ScanError::Timeout);
   EXPECT_GE(ms, 350);
   EXPECT_LT(ms, 1500);
-  EXPECT_EQ(scan_once(*scanner, cloud), ScanState::Ready) << hal::to_string(scanner->last_error());
+  EXPECT_EQ(scan_once(*scanner, cloud), ScanState::Ready) << drivers::to_string(scanner->last_error());
   expect_cloud(cloud, 1000);
   EXPECT_GE(scanner->connects(), 2u) << "the connection is reset after a timeout";
 }
@@ -140,9 +141,9 @@ TEST_P(ScannerLinkFault, FailsThenReconnectsAndWorks) {
     ASSERT_TRUE(scanner->trigger(cloud));
   }
   EXPECT_EQ(wait_done(*scanner), ScanState::Failed);
-  EXPECT_EQ(scanner->last_error(), c.error) << hal::to_string(scanner->last_error());
+  EXPECT_EQ(scanner->last_error(), c.error) << drivers::to_string(scanner->last_error());
   scanner->acknowledge();
-  EXPECT_EQ(scan_once(*scanner, cloud), ScanState::Ready) << hal::to_string(scanner->last_error());
+  EXPECT_EQ(scan_once(*scanner, cloud), ScanState::Ready) << drivers::to_string(scanner->last_error());
   expect_cloud(cloud, 1000);
   EXPECT_EQ(scanner->connects(), 2u);
   EXPECT_GE(scanner->resets(), 1u);
@@ -171,7 +172,7 @@ std::uint16_t free_port() {
 TEST(ScannerLinkReconnect, BridgeAbsentThenStarted) {
   const std::uint16_t port = free_port();
   ASSERT_NE(port, 0);
-  hal::TcpScanner scanner(fast_options(port, 200));
+  ConfiguredLink scanner(fast_options(port, 200));
   cloud::PointCloud cloud(2000);
   EXPECT_EQ(scan_once(scanner, cloud), ScanState::Failed);
   EXPECT_EQ(scanner.last_error(), ScanError::Disconnected);
@@ -182,7 +183,7 @@ TEST(ScannerLinkReconnect, BridgeAbsentThenStarted) {
   ASSERT_TRUE(p) << std::strerror(p.error());
   server.set_cloud_source(cloud_of(1500));
   // Within the back-off (<= 80 ms here) the link is back; the scan waits for it.
-  EXPECT_EQ(scan_once(scanner, cloud), ScanState::Ready) << hal::to_string(scanner.last_error());
+  EXPECT_EQ(scan_once(scanner, cloud), ScanState::Ready) << drivers::to_string(scanner.last_error());
   ASSERT_EQ(cloud.size(), 1500u);
   EXPECT_EQ(cloud[1499], test_point(1499));
   EXPECT_EQ(scanner.connects(), 1u);
@@ -194,7 +195,7 @@ TEST(ScannerLinkReconnect, BridgeRestartsBetweenScans) {
   ASSERT_TRUE(p);
   const std::uint16_t port = *p;
   server->set_cloud_source(cloud_of(10));
-  hal::TcpScanner scanner(fast_options(port));
+  ConfiguredLink scanner(fast_options(port));
   cloud::PointCloud cloud(100);
   EXPECT_EQ(scan_once(scanner, cloud), ScanState::Ready);
   server.reset();  // the bridge goes away
@@ -203,7 +204,7 @@ TEST(ScannerLinkReconnect, BridgeRestartsBetweenScans) {
   server = std::make_unique<sim::ScannerBridgeServer>(port);
   ASSERT_TRUE(server->start());
   server->set_cloud_source(cloud_of(20));
-  EXPECT_EQ(scan_once(scanner, cloud), ScanState::Ready) << hal::to_string(scanner.last_error());
+  EXPECT_EQ(scan_once(scanner, cloud), ScanState::Ready) << drivers::to_string(scanner.last_error());
   EXPECT_EQ(cloud.size(), 20u);
   EXPECT_EQ(scanner.connects(), 2u);
 }
@@ -212,12 +213,30 @@ TEST(ScannerLinkReconnect, DestructorIsPromptWhileWaiting) {
   const std::uint16_t port = free_port();
   const auto t0 = std::chrono::steady_clock::now();
   {
-    hal::TcpScanner scanner(fast_options(port, 5000));
+    ConfiguredLink scanner(fast_options(port, 5000));
     cloud::PointCloud cloud(10);
     ASSERT_TRUE(scanner.trigger(cloud));
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(1000));
+}
+
+TEST(ScannerLinkLifecycle, UnconfiguredRefusesTriggersAndBadTimingsAreRefused) {
+  const std::uint16_t port = free_port();
+  drivers::ScannerLink idle(fast_options(port), test::wall_clock());  // constructing does no I/O
+  cloud::PointCloud cloud(10);
+  EXPECT_FALSE(idle.trigger(cloud)) << "no I/O thread before configure()";
+  EXPECT_FALSE(idle.trigger_target());
+  EXPECT_EQ(idle.poll(), ScanState::Idle);
+
+  auto bad = fast_options(port);
+  bad.reconnect_max = bad.reconnect_min / 2;
+  drivers::ScannerLink wrong(bad, test::wall_clock());
+  const auto r = wrong.configure();
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, drivers::DriverErrorCode::BadSetting);
+  EXPECT_NE(r.error().message().find("trigger_timeout_ms"), std::string_view::npos) << r.error().message();
+  EXPECT_FALSE(wrong.trigger(cloud));
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 #pragma once
 // The scanner link's reply format (docs/scanner-link.md), as pure functions
-// on bytes: the 16-byte header and the target-pose payload. TcpScanner reads
+// on bytes: the 16-byte header and the target-pose payload. ScannerLink reads
 // the bytes off its socket and judges them here, so the decoding can be
 // tested and fuzzed without a socket (tests/fuzz/fuzz_scanner_link.cpp).
 #include <cstddef>
@@ -9,7 +9,7 @@
 
 #include "algo/base/pose.hpp"
 
-namespace ovicut::hal::scanner_wire {
+namespace ovicut::drivers::scanner_wire {
 
 inline constexpr std::uint32_t kMagic = 0x4353564Fu;  // "OVSC" as read little-endian
 inline constexpr std::uint32_t kKindCloud = 1, kKindTarget = 2, kKindError = 3;
@@ -35,4 +35,4 @@ Verdict judge(const ReplyHeader& h, std::uint32_t seq, bool scan);
 // (bottom row not 0 0 0 1, R not orthonormal within 1e-4, det <= 0, not finite).
 std::optional<Pose> decode_target(const unsigned char* payload);
 
-}  // namespace ovicut::hal::scanner_wire
+}  // namespace ovicut::drivers::scanner_wire

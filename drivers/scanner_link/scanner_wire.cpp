@@ -1,10 +1,10 @@
-#include "hal/linux/scanner_wire.hpp"
+#include "drivers/scanner_link/scanner_wire.hpp"
 
 #include <bit>
 #include <cmath>
 #include <cstring>
 
-namespace ovicut::hal::scanner_wire {
+namespace ovicut::drivers::scanner_wire {
 namespace {
 static_assert(std::endian::native == std::endian::little, "the scanner link is little-endian on the wire");
 
@@ -39,4 +39,4 @@ std::optional<Pose> decode_target(const unsigned char* payload) {
   return P;
 }
 
-}  // namespace ovicut::hal::scanner_wire
+}  // namespace ovicut::drivers::scanner_wire

@@ -1,15 +1,18 @@
 #pragma once
-// TcpScanner: hal::Scanner over the scanner link (docs/scanner-link.md): TCP
-// to the scanner bridge, the small vendor-SDK program on the scanner PC.
-// ovicut is the client; requests are `SCAN <seq>\n` and `TARGET <seq>\n`,
-// replies a 16-byte header (OVSC, seq, kind, length) and a payload.
+// ScannerLink: the scanner driver of hal::Scanner over the scanner link
+// (docs/scanner-link.md), TCP (hal/linux/tcp_stream.hpp) to the scanner
+// bridge, the small vendor-SDK program on the scanner PC. ovicut is the
+// client; requests are `SCAN <seq>\n` and `TARGET <seq>\n`, replies a 16-byte
+// header (OVSC, seq, kind, length) and a payload (scanner_wire.hpp).
 //
-// Contract (in addition to hal/scanner.hpp)
-// - One I/O thread, started by the constructor (which throws
-//   std::runtime_error at start-up when it cannot make its eventfd), joined by
-//   the destructor. trigger()/trigger_target() store the job and wake the
-//   thread with one eventfd write; poll() reads an atomic. Neither blocks nor
-//   allocates; the calling thread never touches the socket.
+// Lifecycle (drivers/driver_error.hpp): the constructor stores the options
+// and the injected clock, no I/O; configure() checks the timings, opens the
+// stream's wake fd and starts the one I/O thread (joined by the destructor).
+// The cycle's side is hal::Scanner: trigger()/trigger_target() store the job
+// and wake the thread, poll() reads an atomic (the scanner's step). Neither
+// blocks nor allocates; the calling thread never touches the socket. Before
+// configure() succeeds a trigger answers false.
+//
 // - The thread writes the cloud straight into the caller's buffer, up to its
 //   capacity; the rest of a larger delivery is read and discarded (the stream
 //   stays in step) and the scan is Failed (Capacity).
@@ -33,35 +36,45 @@
 #include <string>
 #include <thread>
 
+#include "algo/base/expected.hpp"
+#include "config/cell_config.hpp"
+#include "drivers/driver_error.hpp"
 #include "hal/clock.hpp"
+#include "hal/linux/tcp_stream.hpp"
 #include "hal/scanner.hpp"
 
-namespace ovicut::hal {
+namespace ovicut::drivers {
 
-struct TcpScannerOptions {
+struct ScannerLinkOptions {
   std::string host = "127.0.0.1";
   std::uint16_t port = 47300;
-  Nanos timeout = ms_to_ns(3000);  // trigger to complete reply ([scanner] trigger_timeout_ms)
-  Nanos reconnect_min = ms_to_ns(100);
-  Nanos reconnect_max = ms_to_ns(2000);
+  hal::Nanos timeout = hal::ms_to_ns(3000);  // trigger to complete reply ([scanner] trigger_timeout_ms)
+  hal::Nanos reconnect_min = hal::ms_to_ns(100);
+  hal::Nanos reconnect_max = hal::ms_to_ns(2000);
+
+  // From [scanner] (host, port, trigger_timeout_ms).
+  static ScannerLinkOptions from_config(const config::ScannerConfig& cfg);
 };
 
 // Why the last job failed (diagnostics; valid once poll() says Failed).
 enum class ScanError : std::uint8_t { None, Timeout, Disconnected, Protocol, Capacity, Bridge, BadPose };
 const char* to_string(ScanError e);
 
-class TcpScanner final : public Scanner {
+class ScannerLink : public hal::Scanner {
  public:
   static constexpr std::size_t kMaxErrorText = 255;
 
-  explicit TcpScanner(const TcpScannerOptions& options);
-  ~TcpScanner() override;
-  TcpScanner(const TcpScanner&) = delete;
-  TcpScanner& operator=(const TcpScanner&) = delete;
+  ScannerLink(const ScannerLinkOptions& options, const hal::Clock& clock);
+  ~ScannerLink() override;
+  ScannerLink(const ScannerLink&) = delete;
+  ScannerLink& operator=(const ScannerLink&) = delete;
+
+  // Start-up, once: the timings, the wake fd, the I/O thread.
+  Expected<void, DriverError> configure();
 
   bool trigger(cloud::PointCloud& out) override;
   bool trigger_target() override;
-  ScanState poll() override { return state_.load(std::memory_order_acquire); }
+  hal::ScanState poll() override { return state_.load(std::memory_order_acquire); }
   [[nodiscard]] Pose target() const override { return target_; }
   void acknowledge() override;
 
@@ -74,29 +87,21 @@ class TcpScanner final : public Scanner {
   [[nodiscard]] std::uint32_t resets() const { return resets_.load(std::memory_order_relaxed); }
 
  private:
-  enum class Io : std::uint8_t { Ok, Timeout, Closed, Quit };
   enum class Job : std::uint8_t { Scan, Target };
 
   bool start_job(Job job, cloud::PointCloud* out);
   void run();
-  void do_job(Nanos deadline);
+  void do_job(hal::Nanos deadline);
   void finish(ScanError e);
-  void try_connect(Nanos deadline);
+  void try_connect(hal::Nanos deadline);
   void reset_connection();
   void enter_backoff();
-  bool wait_until(Nanos t);  // false on quit
-  Io read_exact(void* buf, std::size_t n, Nanos deadline);
-  Io write_all(const void* buf, std::size_t n, Nanos deadline);
-  Io discard(std::size_t n, Nanos deadline);
-  Io wait_fd(short events, Nanos deadline);
-  void drain_wake() const;
 
-  TcpScannerOptions opt_;
-  SystemClock clock_;
-  int wake_fd_ = -1;
-  int fd_ = -1;  // I/O thread only
-  Nanos delay_;
-  Nanos next_attempt_ = 0;
+  ScannerLinkOptions opt_;
+  const hal::Clock& clock_;
+  hal::TcpStream stream_;
+  hal::Nanos delay_;
+  hal::Nanos next_attempt_ = 0;
 
   // The job: written by the caller while Idle, read by the thread after job_.
   cloud::PointCloud* out_ = nullptr;
@@ -104,13 +109,12 @@ class TcpScanner final : public Scanner {
   std::uint32_t seq_ = 0;
   Pose target_;
   std::array<char, kMaxErrorText + 1> error_text_{};
-  std::array<char, 4096> scratch_{};  // discarded payload (I/O thread)
 
-  std::atomic<ScanState> state_{ScanState::Idle};
+  std::atomic<hal::ScanState> state_{hal::ScanState::Idle};
   std::atomic<ScanError> error_{ScanError::None};
-  std::atomic<bool> job_{false}, quit_{false}, connected_{false};
+  std::atomic<bool> job_{false}, connected_{false};
   std::atomic<std::uint32_t> connects_{0}, resets_{0};
   std::thread thread_;
 };
 
-}  // namespace ovicut::hal
+}  // namespace ovicut::drivers
