@@ -1,4 +1,4 @@
-# Shared test utilities: the malloc-level allocation counter.
+# Shared test utilities: the malloc-level allocation counter, temporary folders.
 add_library(ovicut_test_support STATIC alloc_counter.cpp)
 target_include_directories(ovicut_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_link_libraries(ovicut_test_support PRIVATE ovicut_warnings PUBLIC ovicut_sanitize)
