@@ -30,6 +30,7 @@ Cell::Cell(const config::CellConfig& cfg, drivers::ValveTerminal& vt, hal::CanBu
 }
 
 Expected<void, drivers::DriverError> Cell::configure() {
+  if (auto r = clamps_.configure(); !r) return r;
   if (auto r = scan_link_.configure(); !r) return r;
   return cut_link_.configure();
 }

@@ -79,7 +79,8 @@ class Cell final : public drivers::CommandGate {
   Cell(const config::CellConfig& cfg, drivers::ValveTerminal& vt, hal::CanBus& scan_bus, hal::CanBus& cut_bus,
        hal::Scanner& scanner, PlanService& planner, CellObserver& observer, const CellOptions& opt = {});
   // Start-up, once, before the first step: configures the drivers the cell
-  // owns (the two robot links). The valve terminal is configured by its owner.
+  // owns (the clamp bank, the two robot links). The valve terminal is
+  // configured by its owner.
   Expected<void, drivers::DriverError> configure();
 
   void step(hal::Nanos now);

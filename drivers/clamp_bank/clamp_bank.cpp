@@ -49,6 +49,20 @@ ClampBank::ClampBank(const config::ValveTerminalConfig& cfg, int debounce_ms)
       sw_closed_{InputDebouncer(hal::ms_to_ns(debounce_ms)), InputDebouncer(hal::ms_to_ns(debounce_ms))},
       sw_open_{InputDebouncer(hal::ms_to_ns(debounce_ms)), InputDebouncer(hal::ms_to_ns(debounce_ms))} {}
 
+Expected<void, DriverError> ClampBank::configure() const {
+  const hal::Nanos debounce = sw_closed_[0].debounce();
+  if (stroke_timeout_ <= pulse_ + debounce)
+    return unexpected(DriverError::make(
+        DriverErrorCode::BadSetting,
+        "valve_terminal.stroke_timeout_ms: %lld ms is not longer than pulse_ms + safety.debounce_ms (%lld ms)",
+        static_cast<long long>(stroke_timeout_ / 1'000'000), static_cast<long long>((pulse_ + debounce) / 1'000'000)));
+  if (min_clamp_kpa_ < 0 || min_supply_kpa_ < 0)
+    return unexpected(
+        DriverError::make(DriverErrorCode::BadSetting,
+                          "valve_terminal: min_clamp_pressure_kpa and min_supply_pressure_kpa must be >= 0"));
+  return {};
+}
+
 void ClampBank::command_close() { pending_ = Command::Close; }
 void ClampBank::command_open() { pending_ = Command::Open; }
 

@@ -50,6 +50,8 @@
 #include <cstdint>
 
 #include "config/cell_config.hpp"
+#include "algo/base/expected.hpp"
+#include "drivers/driver_error.hpp"
 #include "drivers/safety/input_debouncer.hpp"
 #include "drivers/valve_terminal/process_image.hpp"
 #include "hal/clock.hpp"
@@ -69,6 +71,10 @@ class ClampBank {
 
   // debounce_ms: [safety] debounce_ms, the input debounce of every digital input.
   explicit ClampBank(const config::ValveTerminalConfig& cfg, int debounce_ms = config::SafetyConfig{}.debounce_ms);
+  // Start-up: refuses a stroke timeout that is not longer than the pulse plus
+  // the debounce (a healthy clamp's closed switch could never be seen in
+  // time, so every close would fault) and negative pressure limits.
+  Expected<void, DriverError> configure() const;
 
   void command_close();
   void command_open();

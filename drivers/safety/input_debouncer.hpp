@@ -41,6 +41,7 @@ class InputDebouncer {
     }
   }
   [[nodiscard]] bool value() const { return value_; }
+  [[nodiscard]] hal::Nanos debounce() const { return debounce_; }
 
  private:
   hal::Nanos debounce_;
