@@ -23,10 +23,14 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/hmi_assets.cpp
   COMMENT "Embedding the HMI's page")
 target_sources(ovicut_hmi PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/hmi_assets.cpp)
 
-ovicut_layer(ovicut_runtime ${CMAKE_CURRENT_SOURCE_DIR}/runtime LINKS ovicut_app ovicut_hmi)
+# app/mqtt: plant data to the line's broker (docs/mqtt.md), libmosquitto.
+ovicut_layer(ovicut_mqtt ${CMAKE_CURRENT_SOURCE_DIR}/mqtt
+  LINKS ovicut_app PkgConfig::MOSQUITTO nlohmann_json::nlohmann_json Threads::Threads)
+
+ovicut_layer(ovicut_runtime ${CMAKE_CURRENT_SOURCE_DIR}/runtime LINKS ovicut_app ovicut_hmi ovicut_mqtt)
 
 ovicut_layer(ovicut_app_sim ${CMAKE_CURRENT_SOURCE_DIR}/simulation
-  LINKS ovicut_app ovicut_hmi ovicut_runtime ovicut_sim nlohmann_json::nlohmann_json)
+  LINKS ovicut_app ovicut_hmi ovicut_runtime ovicut_mqtt ovicut_sim nlohmann_json::nlohmann_json)
 
 ovicut_layer(ovicut_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli
   LINKS ovicut_app ovicut_hmi ovicut_runtime ovicut_app_sim CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -22,6 +22,7 @@ void load_timing(Section s, TimingConfig& out);
 void load_safety(Section s, SafetyConfig& out);
 void load_paths(Section s, PathsConfig& out);
 void load_hmi(Section s, HmiConfig& out);
+void load_mqtt(Section s, MqttConfig& out);
 void load_sim(Section s, SimConfig& out);
 
 // Joint vectors are written in degrees; the struct holds radians.

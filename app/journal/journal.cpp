@@ -119,6 +119,7 @@ bool Journal::drain() {
     if (kBatch - buf_used_ < kJournalLineMax) flush_buffer();
     const std::size_t n = format_journal_line(r, names_, buf_.get() + buf_used_, kBatch - buf_used_);
     buf_used_ += n;
+    if (tap_ != nullptr) tap_->on_record(r);
     written_.fetch_add(1, std::memory_order_relaxed);
     any = true;
   }
@@ -139,6 +140,7 @@ void Journal::writer_loop() {
     const bool sync = want != sync_done_.load(std::memory_order_relaxed);
     if (sync || stopping) {
       do_sync();
+      if (tap_ != nullptr) tap_->on_synced();
       {
         std::lock_guard<std::mutex> lk(sync_mu_);
         sync_done_.store(want, std::memory_order_release);

@@ -36,6 +36,17 @@
 
 namespace ovicut::app {
 
+// A reader of the journal's records on the writer thread, never on the
+// cycle's (the MQTT publisher's outbox, app/mqtt): on_record() for each
+// record as it is written, on_synced() after each fsync of the journal. It
+// may allocate and write files; it must not wait for the network.
+class JournalTap {
+ public:
+  virtual ~JournalTap() = default;
+  virtual void on_record(const JournalRecord& r) = 0;
+  virtual void on_synced() = 0;
+};
+
 class Journal {
  public:
   explicit Journal(std::string path, std::size_t queue_capacity = 4096);
@@ -45,6 +56,8 @@ class Journal {
 
   // Name tables used when formatting (static storage); call before open().
   void set_names(const JournalNames& names) { names_ = names; }
+  // The tap (or none) told every record on the writer thread; call before open().
+  void set_tap(JournalTap* tap) { tap_ = tap; }
 
   // Opens (creating if needed) and starts the writer. On failure returns false
   // with "PATH: what" in *error (if non-null).
@@ -75,6 +88,7 @@ class Journal {
 
   std::string path_;
   JournalNames names_{};
+  JournalTap* tap_ = nullptr;
   SpscRing<JournalRecord> ring_;
   std::unique_ptr<char[]> buf_;  // the writer's output batch
   std::size_t buf_used_ = 0;

@@ -24,6 +24,7 @@
 #include "app/runtime/sd_notify.hpp"
 #include "app/runtime/startup_error.hpp"
 #include "app/runtime/unavailable_scanner.hpp"
+#include "app/mqtt/mqtt_session.hpp"
 #include "app/status/status_file_writer.hpp"
 #include "app/status/status_publisher.hpp"
 #include "drivers/scanner_link/scanner_link_options.hpp"
@@ -112,6 +113,18 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
   Journal journal(cfg.paths.journal);
   journal.set_names(cell_journal_names());
   std::string err;
+  // [mqtt] (docs/mqtt.md): its outbox beside the journal, fed by the journal's writer thread.
+  std::unique_ptr<mqtt::MqttSession> mqtt_session;
+  try {
+    std::string calib_date;
+    if (auto c = read_calib_json(cfg.calibration.file)) calib_date = c->date;
+    mqtt_session = mqtt::MqttSession::create(cfg, cfg.paths.journal, calib_date);
+  } catch (const config::ConfigError&) {
+    throw;  // exit 2, as any refused configuration
+  } catch (const std::runtime_error& e) {
+    throw StartupError(std::string("ovicut run: mqtt: ") + e.what());
+  }
+  if (mqtt_session) journal.set_tap(&mqtt_session->tap());
   if (!journal.open(&err)) throw StartupError("ovicut run: journal: " + err);
   NullObserver none;
   JournalObserver obs(journal, &none);
@@ -130,6 +143,7 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
   ControlServer control(cfg.paths.control_socket, &status);
   if (!status_writer.start(&err)) throw StartupError("ovicut run: status file: " + err);
   if (!control.start(&err)) throw StartupError("ovicut run: control socket: " + err);
+  if (mqtt_session && !mqtt_session->start(&status, &err)) throw StartupError("ovicut run: " + err);
   // The operator's web page (docs/hmi.md), or none; a refused address or
   // token file throws config::ConfigError (exit 2).
   auto hmi = hmi::HmiSession::start_for_run(cfg, o.hmi_listen, status, &err);
@@ -182,6 +196,7 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
   watchdog.stop();
   vt.stop_thread();
   journal.close();
+  if (mqtt_session) mqtt_session->stop();  // the last records, while the broker is there
   return sum;
 }
 

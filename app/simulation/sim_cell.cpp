@@ -13,6 +13,9 @@
 #include "app/cell/cell_journal.hpp"
 #include "app/journal/journal.hpp"
 #include "app/journal/journal_reader.hpp"
+#include "app/mqtt/mqtt_session.hpp"
+#include "app/status/status_publisher.hpp"
+#include "app/cell/cell_status.hpp"
 #include "app/planning/plan_worker.hpp"
 #include "drivers/valve_terminal/valve_terminal.hpp"
 #include "hal/linux/libmodbus_master.hpp"
@@ -39,6 +42,9 @@ struct SimCell::Impl {
   std::unique_ptr<sim::RobotSimulator> scan_robot, cut_robot;
   std::unique_ptr<sim::SimScanner> scanner;
   std::unique_ptr<app::PlanWorker> planner;
+  std::unique_ptr<mqtt::MqttSession> mqtt;  // [mqtt] (docs/mqtt.md): outlives the journal that feeds it
+  app::StatusPublisher status;              // read by the MQTT publisher
+  std::string calib_date;
   std::unique_ptr<app::Journal> journal;
   ReportObserver report;
   std::unique_ptr<app::JournalObserver> jobs;
@@ -90,6 +96,7 @@ struct SimCell::Impl {
     if (!opt.out_dir.empty()) {
       app::CalibFile f = app::calib_file_from_result(*out);
       f.date = app::format_iso8601_utc(std::chrono::system_clock::now());
+      calib_date = f.date;
       f.samples_total = static_cast<int>(set->measured.size());
       (void)app::write_calib_json(opt.out_dir + "/calib.json", f);
     }
@@ -152,7 +159,13 @@ struct SimCell::Impl {
       journal = std::make_unique<app::Journal>(opt.journal);
       journal->set_names(app::cell_journal_names());
       std::string err;
+      if (calib_date.empty() && !opt.out_dir.empty()) {
+        if (auto f = app::read_calib_json(opt.out_dir + "/calib.json")) calib_date = f->date;
+      }
+      mqtt = mqtt::MqttSession::create(cfg, opt.journal, calib_date);  // null: [mqtt] is off
+      if (mqtt) journal->set_tap(&mqtt->tap());
       if (!journal->open(&err)) throw std::runtime_error("journal: " + err);
+      if (mqtt && !mqtt->start(&status, &err)) throw std::runtime_error(err);
       jobs = std::make_unique<app::JournalObserver>(*journal, &report);
     }
     planner = std::make_unique<app::PlanWorker>(cfg, Y, opt.out_dir);
@@ -196,6 +209,13 @@ struct SimCell::Impl {
     } else {
       present_next();
     }
+  }
+
+  // The status for the MQTT publisher, as `ovicut run` publishes it (no allocation).
+  void publish_status(hal::Nanos now) {
+    app::StatusSnapshot snap;
+    app::fill_status(*cell, opt.calibrate ? "calibration" : "production", hal::ns_to_s(now - t0), snap);
+    status.publish(snap);
   }
 
   void present_next() {
@@ -291,11 +311,13 @@ SimCell::~SimCell() {
   for (int i = 0; i < 300000 && p_ && p_->planner && p_->planner->poll() == app::PlanStatus::Busy; ++i)
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   if (p_ && p_->journal) p_->journal->close();
+  if (p_ && p_->mqtt) p_->mqtt->stop();  // the outbox's last records, while the broker is there
   if (p_ && p_->server) p_->server->stop();
 }
 
 app::Cell& SimCell::cell() { return *p_->cell; }
 app::Journal* SimCell::journal() { return p_->journal.get(); }
+mqtt::MqttSession* SimCell::mqtt() { return p_->mqtt.get(); }
 hal::Nanos SimCell::now() const { return p_->clock.now(); }
 app::Phase SimCell::phase() const { return p_->cell->phase(); }
 void SimCell::inject(const std::string& fault) { p_->apply_fault(fault); }
@@ -349,6 +371,7 @@ SimRunResult SimCell::run() {
       break;
     }
     if (s.opt.on_step) s.opt.on_step(*this);
+    if (s.mqtt && n % 10 == 0) s.publish_status(now);
     s.present_carcasses(now);
     // The operator: reset and start once; nobody answers a Hold.
     const app::State st = s.cell->state();
@@ -406,6 +429,7 @@ SimRunResult SimCell::run() {
   bool all = res.carcasses.size() == s.opt.carcasses;
   for (const auto& c : res.carcasses) all = all && c.completed;
   res.ok = all && res.interlock_violations == 0;
+  if (s.mqtt) s.publish_status(s.clock.now());
   if (s.journal) {
     s.journal->request_sync();
     (void)s.journal->wait_synced(std::chrono::milliseconds(2000));

@@ -24,6 +24,10 @@
 #include "config/cell_config.hpp"
 #include "sim/plant_monitor/plant_monitor.hpp"
 
+namespace ovicut::mqtt {
+class MqttSession;
+}
+
 namespace ovicut::simulation {
 
 enum class SimValveTerminal { Tcp, InProcess, External };
@@ -105,6 +109,7 @@ class SimCell {
   // For tests and hooks.
   app::Cell& cell();
   app::Journal* journal();  // null without one
+  mqtt::MqttSession* mqtt();  // null when [mqtt] is off or there is no journal
   [[nodiscard]] hal::Nanos now() const;
   [[nodiscard]] app::Phase phase() const;
   void inject(const std::string& fault);
