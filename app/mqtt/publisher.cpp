@@ -180,9 +180,10 @@ void Publisher::loop() {
   bool first = true;
   for (;;) {
     if (stop_.load(std::memory_order_acquire)) {
-      // Orderly stop: what is in the outbox goes out while the broker is there.
+      // Orderly stop: what is in the outbox goes out, if the broker is (or
+      // comes) back within the drain time; what is left waits on disk.
       const bool drained = outbox_.pending() == 0 && !inflight_;
-      if (!connected() || drained || steady_ns() >= drain_until_ns_.load()) break;
+      if (drained || steady_ns() >= drain_until_ns_.load()) break;
     }
     if (!tcp_up_ && Clock::now() >= next_try) {
       const int rc = first ? mosquitto_connect_async(mosq_, host_.c_str(), port_, cfg_.keepalive_s)

@@ -48,7 +48,7 @@ class Publisher {
 
   // Creates the client and starts the thread. False with the reason in *error.
   bool start(const app::StatusPublisher* status, std::string* error);
-  // Sends what the outbox holds for up to `drain` while connected, says
+  // Sends what the outbox holds for up to `drain` (connecting if need be), says
   // "offline" (retained), disconnects and joins the thread. Idempotent.
   void stop(std::chrono::milliseconds drain);
 

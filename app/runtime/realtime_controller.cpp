@@ -31,6 +31,7 @@
 #include "hal/linux/libmodbus_master.hpp"
 #include "hal/linux/socketcan_bus.hpp"
 #include "hal/linux/udp_can_bus.hpp"
+#include "config/loader.hpp"
 
 namespace ovicut::app {
 namespace {
