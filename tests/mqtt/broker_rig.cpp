@@ -70,6 +70,9 @@ bool Broker::start() {
   const std::string bin = mosquitto_binary();
   pid_ = ::fork();
   if (pid_ == 0) {
+    const int fd = ::open((dir_ + "/mosquitto.out").c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
     ::execl(bin.c_str(), bin.c_str(), "-c", conf.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }

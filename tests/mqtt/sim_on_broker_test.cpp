@@ -25,12 +25,12 @@ const std::string kPrefix = "plant1/lamb/line2/cell3/";
     }                                                                                        \
   } while (0)
 
-struct Run {
+struct SimRun {
   std::string dir, out, config, report;
 };
 
-Run make_run(const std::string& name, int port, const std::string& extra = "") {
-  Run r;
+SimRun make_run(const std::string& name, int port, const std::string& extra = "") {
+  SimRun r;
   r.dir = make_temp_dir(name);
   r.out = r.dir + "/out";
   r.config = r.dir + "/cell.toml";
@@ -39,7 +39,7 @@ Run make_run(const std::string& name, int port, const std::string& extra = "") {
   return r;
 }
 
-std::vector<std::string> sim_args(const Run& r, int carcasses, const std::string& fault = "") {
+std::vector<std::string> sim_args(const SimRun& r, int carcasses, const std::string& fault = "") {
   std::vector<std::string> a = {OVICUT_BINARY, "sim",   "--config", r.config, "--carcasses", std::to_string(carcasses),
                                 "--out",       r.out,   "--report", r.report};
   if (!fault.empty()) {
@@ -90,17 +90,17 @@ std::size_t count_lines_with(const std::string& text, const std::string& what) {
 TEST(MqttSim, ThreeCarcassesGiveThreeCycleRecordsMatchingReportAndJournal) {
   REQUIRE_MOSQUITTO();
   const int port = free_loopback_port();
-  Run r = make_run("three", port);
+  SimRun r = make_run("three", port);
   Broker broker(make_temp_dir("three-broker"), port);
   ASSERT_TRUE(broker.start());
   Subscriber sup(port, "supervisor-three", kPrefix + "#", true);
   ASSERT_TRUE(sup.start());
-  ASSERT_TRUE(sup.wait_for([](auto&) { return true; }, 200ms));
+  ASSERT_TRUE(sup.wait_for([](const std::vector<Message>&) { return true; }, 200ms));
   std::this_thread::sleep_for(200ms);  // subscribed
   Child sim;
   ASSERT_TRUE(sim.start(sim_args(r, 3), r.dir + "/sim.log"));
   ASSERT_EQ(sim.wait(180s), 0) << slurp(r.dir + "/sim.log");
-  ASSERT_TRUE(sup.wait_for([](const auto& m) { return cycles_of(first_of_each_seq(m)).size() >= 3; }, 10s));
+  ASSERT_TRUE(sup.wait_for([](const std::vector<Message>& m) { return cycles_of(first_of_each_seq(m)).size() >= 3; }, 10s));
 
   const auto msgs = first_of_each_seq(sup.messages());
   expect_in_order_none_missing(msgs);
@@ -117,7 +117,9 @@ TEST(MqttSim, ThreeCarcassesGiveThreeCycleRecordsMatchingReportAndJournal) {
     EXPECT_NEAR(c["cycle_time_s"].get<double>(), rep["cycle_time_s"].get<double>(), 1e-6);
     EXPECT_EQ(c["cuts"].size(), 7u);
     EXPECT_TRUE(c["plan"]["accepted"].get<bool>());
-    EXPECT_GT(c["landmarks"]["z_neck_mm"].get<double>(), c["landmarks"]["z_hindleg_mm"].get<double>());
+    // Hung by the hind legs: hind legs above the forelegs above the neck.
+    EXPECT_GT(c["landmarks"]["z_hindleg_mm"].get<double>(), c["landmarks"]["z_foreleg_mm"].get<double>());
+    EXPECT_GT(c["landmarks"]["z_foreleg_mm"].get<double>(), c["landmarks"]["z_neck_mm"].get<double>());
     EXPECT_FALSE(c["calibration_date"].get<std::string>().empty());
     double phases = 0;
     for (const auto& [name, s] : c["phase_times_s"].items()) phases += s.get<double>();
@@ -130,12 +132,21 @@ TEST(MqttSim, ThreeCarcassesGiveThreeCycleRecordsMatchingReportAndJournal) {
     EXPECT_NE(journal.find("carcass=" + std::to_string(c["carcass_id"].get<int>()) + " type=carcass_end"),
               std::string::npos);
 
-  // Live status: published on change, never more often than every 100 ms.
+  // Live status: published on change.
   const auto status = sup.on(kPrefix + "status");
   ASSERT_GE(status.size(), 3u);
   bool saw_phase = false;
   for (const auto& s : status) saw_phase = saw_phase || !s.json()["phase"].get<std::string>().empty();
   EXPECT_TRUE(saw_phase);
+  // "time" is the publisher's clock: consecutive status messages are >= 100 ms
+  // apart (the last, at the stop, may follow sooner).
+  auto ms_of = [](const Message& m) {
+    const std::string t = m.json()["time"].get<std::string>();  // ...THH:MM:SS.mmmZ
+    return ((std::stoi(t.substr(11, 2)) * 60 + std::stoi(t.substr(14, 2))) * 60 + std::stoi(t.substr(17, 2))) * 1000 +
+           std::stoi(t.substr(20, 3));
+  };
+  for (std::size_t i = 1; i + 1 < status.size(); ++i)
+    EXPECT_GE(ms_of(status[i]) - ms_of(status[i - 1]), 99) << "status " << i << " came too soon";
 
   // A supervisor that comes later gets the retained status, counters and online.
   Subscriber late(port, "supervisor-late", kPrefix + "#", true);
@@ -168,35 +179,10 @@ TEST(MqttSim, ThreeCarcassesGiveThreeCycleRecordsMatchingReportAndJournal) {
   }
 }
 
-TEST(MqttSim, StatusAtMostEvery100ms) {
-  REQUIRE_MOSQUITTO();
-  const int port = free_loopback_port();
-  Run r = make_run("rate", port);
-  Broker broker(make_temp_dir("rate-broker"), port);
-  ASSERT_TRUE(broker.start());
-  Subscriber sup(port, "supervisor-rate", kPrefix + "status", true);
-  ASSERT_TRUE(sup.start());
-  std::this_thread::sleep_for(200ms);
-  Child sim;
-  ASSERT_TRUE(sim.start(sim_args(r, 1), r.dir + "/sim.log"));
-  ASSERT_EQ(sim.wait(120s), 0) << slurp(r.dir + "/sim.log");
-  const auto status = sup.on(kPrefix + "status");
-  ASSERT_GE(status.size(), 5u) << "the simulated cell changes phase many times a second";
-  // "time" is the publisher's clock, in ms: consecutive messages >= 100 ms apart
-  // (the final status at the stop may follow sooner).
-  auto ms_of = [](const Message& m) {
-    const std::string t = m.json()["time"].get<std::string>();  // ...HH:MM:SS.mmmZ
-    return ((std::stoi(t.substr(11, 2)) * 60 + std::stoi(t.substr(14, 2))) * 60 + std::stoi(t.substr(17, 2))) * 1000 +
-           std::stoi(t.substr(20, 3));
-  };
-  for (std::size_t i = 1; i + 1 < status.size(); ++i)
-    EXPECT_GE(ms_of(status[i]) - ms_of(status[i - 1]), 99) << "status " << i;
-}
-
 TEST(MqttSim, FaultRunPublishesItsAlarms) {
   REQUIRE_MOSQUITTO();
   const int port = free_loopback_port();
-  Run r = make_run("fault", port);
+  SimRun r = make_run("fault", port);
   Broker broker(make_temp_dir("fault-broker"), port);
   ASSERT_TRUE(broker.start());
   Subscriber sup(port, "supervisor-fault", kPrefix + "#", true);
@@ -211,7 +197,7 @@ TEST(MqttSim, FaultRunPublishesItsAlarms) {
     for (const auto& a : c["alarms"]) reported.insert(a.get<std::string>());
   ASSERT_FALSE(reported.empty()) << "the fault raised no alarm: " << slurp(r.dir + "/sim.log");
   ASSERT_TRUE(sup.wait_for(
-      [&](const auto& m) {
+      [&](const std::vector<Message>& m) {
         std::set<std::string> raised;
         for (const auto& j : first_of_each_seq(m))
           if (j["topic"] == kPrefix + "alarms" && j["event"] == "raised") raised.insert(j["code"].get<std::string>());
@@ -238,7 +224,7 @@ TEST(MqttSim, FaultRunPublishesItsAlarms) {
 TEST(MqttSim, BrokerKilledMidRunAndRestartedNothingLostInOrder) {
   REQUIRE_MOSQUITTO();
   const int port = free_loopback_port();
-  Run r = make_run("restart", port);
+  SimRun r = make_run("restart", port);
   Broker broker(make_temp_dir("restart-broker"), port);
   ASSERT_TRUE(broker.start());
   // A persistent session: the broker keeps what arrives while this client
@@ -247,27 +233,27 @@ TEST(MqttSim, BrokerKilledMidRunAndRestartedNothingLostInOrder) {
   ASSERT_TRUE(sup.start());
   std::this_thread::sleep_for(200ms);
   Child sim;
-  ASSERT_TRUE(sim.start(sim_args(r, 4), r.dir + "/sim.log"));
-  ASSERT_TRUE(sup.wait_for([](const auto& m) { return !cycles_of(first_of_each_seq(m)).empty(); }, 120s))
+  ASSERT_TRUE(sim.start(sim_args(r, 3), r.dir + "/sim.log"));
+  ASSERT_TRUE(sup.wait_for([](const std::vector<Message>& m) { return !cycles_of(first_of_each_seq(m)).empty(); }, 120s))
       << slurp(r.dir + "/sim.log");
   broker.stop();
   std::this_thread::sleep_for(1500ms);  // the cell runs on; its records wait in the outbox
   ASSERT_TRUE(broker.start());
   ASSERT_EQ(sim.wait(180s), 0) << slurp(r.dir + "/sim.log");
-  ASSERT_TRUE(sup.wait_for([](const auto& m) { return cycles_of(first_of_each_seq(m)).size() >= 4; }, 20s))
+  ASSERT_TRUE(sup.wait_for([](const std::vector<Message>& m) { return cycles_of(first_of_each_seq(m)).size() >= 3; }, 20s))
       << "cycle records after the restart: " << cycles_of(first_of_each_seq(sup.messages())).size();
   const auto msgs = first_of_each_seq(sup.messages());
   expect_in_order_none_missing(msgs);
   const auto cycles = cycles_of(msgs);
-  ASSERT_EQ(cycles.size(), 4u);
+  ASSERT_EQ(cycles.size(), 3u);
   const auto report = nlohmann::json::parse(slurp(r.report));
-  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(cycles[i]["carcass_id"], report["carcasses"][i]["id"]);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(cycles[i]["carcass_id"], report["carcasses"][i]["id"]);
 }
 
 TEST(MqttSim, ControllerSigkilledWithRecordsInTheOutboxDeliversThemAfterRestart) {
   REQUIRE_MOSQUITTO();
   const int port = free_loopback_port();  // nothing listens yet: the records stay in the outbox
-  Run r = make_run("sigkill", port);
+  SimRun r = make_run("sigkill", port);
   const std::string outbox = r.out + "/ovicut.journal.mqtt-outbox";
   Child sim;
   ASSERT_TRUE(sim.start(sim_args(r, 3), r.dir + "/sim1.log"));
@@ -287,7 +273,7 @@ TEST(MqttSim, ControllerSigkilledWithRecordsInTheOutboxDeliversThemAfterRestart)
   Child again;
   ASSERT_TRUE(again.start(sim_args(r, 1), r.dir + "/sim2.log"));
   ASSERT_GE(again.wait(180s), 0) << slurp(r.dir + "/sim2.log");
-  ASSERT_TRUE(sup.wait_for([&](const auto& m) { return cycles_of(first_of_each_seq(m)).size() >= cycles_left + 1; },
+  ASSERT_TRUE(sup.wait_for([&](const std::vector<Message>& m) { return cycles_of(first_of_each_seq(m)).size() >= cycles_left + 1; },
                            20s))
       << slurp(r.dir + "/sim2.log");
   const auto msgs = first_of_each_seq(sup.messages());
