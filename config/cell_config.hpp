@@ -232,16 +232,16 @@ bool hmi_listen_is_loopback(const std::string& listen);
 // [mqtt] (docs/mqtt.md): optional; no section, or no broker, turns it off.
 
 struct MqttConfig {
-  std::string broker;     // "HOST:PORT"; "" : no publisher
-  std::string client_id;  // "" : "ovicut-{site}-{area}-{line}-{cell}"
+  std::string broker;                  // "HOST:PORT"; "" : no publisher
+  std::string client_id;               // "" : "ovicut-{site}-{area}-{line}-{cell}"
   std::string site, area, line, cell;  // ISA-95 names: the topic prefix site/area/line/cell/
   std::string username;
-  std::string password_file;  // one line; mode 0600/0400; "" : none
-  std::string ca_file;        // TLS: the broker's CA; "" : no TLS
+  std::string password_file;        // one line; mode 0600/0400; "" : none
+  std::string ca_file;              // TLS: the broker's CA; "" : no TLS
   std::string cert_file, key_file;  // TLS client certificate and its key; "" : none
   int keepalive_s = 30;
-  int protocol = 4;                  // MQTT 3.1.1 (4) or 5 (5); the file says "3.1.1" or "5"
-  int outbox_max_records = 10000;    // alarms and cycle records kept on disk until PUBACK
+  int protocol = 4;                // MQTT 3.1.1 (4) or 5 (5); the file says "3.1.1" or "5"
+  int outbox_max_records = 10000;  // alarms and cycle records kept on disk until PUBACK
 };
 
 // ---- simulator ------------------------------------------------------------------------

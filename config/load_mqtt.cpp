@@ -71,8 +71,8 @@ void load_mqtt(Section s, MqttConfig& m) {
   if (m.broker.empty()) return;  // off: nothing else is needed
   std::string why;
   if (!broker_ok(m.broker, &why)) s.fail("broker", why);
-  for (const auto& [key, value] : {std::pair{"site", &m.site}, std::pair{"area", &m.area},
-                                   std::pair{"line", &m.line}, std::pair{"cell", &m.cell}}) {
+  for (const auto& [key, value] : {std::pair{"site", &m.site}, std::pair{"area", &m.area}, std::pair{"line", &m.line},
+                                   std::pair{"cell", &m.cell}}) {
     if (!s.has(key)) s.fail(key, "is missing (expected the cell's ISA-95 name; broker is set)");
     if (!topic_level_ok(*value, &why)) s.fail(key, why);
   }

@@ -20,9 +20,9 @@ CellConfig load_string(std::string_view text, const std::string& source) {
   CellConfig c;
   c.source = source;
   Section s(root, "", source);
-  s.refuse_unknown({"name", "crop_boxes", "capacity", "timing", "valve_terminal", "safety", "scan_link", "cut_link",
-                    "scan_robot", "cut_robot", "scan", "scanner", "cutting", "calibration", "cutter", "carcass_id",
-                    "paths", "hmi", "mqtt", "sim"});
+  s.refuse_unknown({"name",     "crop_boxes", "capacity",  "timing", "valve_terminal", "safety",  "scan_link",
+                    "cut_link", "scan_robot", "cut_robot", "scan",   "scanner",        "cutting", "calibration",
+                    "cutter",   "carcass_id", "paths",     "hmi",    "mqtt",           "sim"});
   c.name = s.string("name");
   // Capacities first: other sections are bounded by them.
   detail::load_capacity(s.table("capacity"), c.capacity);
@@ -41,7 +41,7 @@ CellConfig load_string(std::string_view text, const std::string& source) {
   detail::load_crop_boxes(s, c.crop_boxes);
   detail::load_carcass_id(s.table("carcass_id"), c.carcass_id);
   detail::load_paths(s.table("paths"), c.paths);
-  if (s.has("hmi")) detail::load_hmi(s.table("hmi"), c.hmi);  // optional: no HMI
+  if (s.has("hmi")) detail::load_hmi(s.table("hmi"), c.hmi);      // optional: no HMI
   if (s.has("mqtt")) detail::load_mqtt(s.table("mqtt"), c.mqtt);  // optional: no publisher
   detail::load_sim(s.table("sim"), c.sim);
   s.finish();

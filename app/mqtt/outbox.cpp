@@ -172,13 +172,14 @@ void Outbox::ack(std::uint64_t seq) {
   }
   if (overflow_ && pending_.size() <= max_ / 2) {
     overflow_ = false;
-    nlohmann::json a = {{"event", "cleared"},
-                        {"code", "MQTT_OUTBOX_FULL"},
-                        {"text", "MQTT outbox drained: messages were dropped (seq first_dropped_seq..last_dropped_seq)"},
-                        {"time", iso8601_ms(wall_now_ns())},
-                        {"carcass_id", 0},
-                        {"first_dropped_seq", dropped_from_},
-                        {"last_dropped_seq", next_seq_ - 1}};
+    nlohmann::json a = {
+        {"event", "cleared"},
+        {"code", "MQTT_OUTBOX_FULL"},
+        {"text", "MQTT outbox drained: messages were dropped (seq first_dropped_seq..last_dropped_seq)"},
+        {"time", iso8601_ms(wall_now_ns())},
+        {"carcass_id", 0},
+        {"first_dropped_seq", dropped_from_},
+        {"last_dropped_seq", next_seq_ - 1}};
     append_locked(alarms_topic_, a);
     if (fd_ >= 0 && ::fsync(fd_) != 0) ++write_errors_;
     appended_since_sync_ = 0;

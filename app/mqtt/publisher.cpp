@@ -166,8 +166,8 @@ void Publisher::send_outbox() {
   OutboxEntry e;
   if (!outbox_.front(e)) return;
   int mid = 0;
-  const int rc = mosquitto_publish(mosq_, &mid, e.topic.c_str(), static_cast<int>(e.payload.size()),
-                                   e.payload.data(), 1, false);
+  const int rc =
+      mosquitto_publish(mosq_, &mid, e.topic.c_str(), static_cast<int>(e.payload.size()), e.payload.data(), 1, false);
   if (rc != MOSQ_ERR_SUCCESS) return;
   inflight_ = true;
   inflight_mid_ = mid;

@@ -81,15 +81,15 @@ void RecordTap::on_record(const app::JournalRecord& r) {
     case RecordType::Alarm: {
       const std::string t = text_of(r);
       const auto rule = t.find(" rule=");
-      nlohmann::json m = {{"event", "raised"},
-                          {"code", alarm_code(r.code)},
-                          {"text", r.code < app::kAlarmCodeCount
-                                       ? app::alarm_info(static_cast<app::AlarmCode>(r.code)).operator_text
-                                       : t.c_str()},
-                          {"rule", rule == std::string::npos ? std::string() : t.substr(rule + 6)},
-                          {"detail", r.a},
-                          {"time", iso8601_ms(r.wall_ns)},
-                          {"carcass_id", r.carcass_id}};
+      nlohmann::json m = {
+          {"event", "raised"},
+          {"code", alarm_code(r.code)},
+          {"text", r.code < app::kAlarmCodeCount ? app::alarm_info(static_cast<app::AlarmCode>(r.code)).operator_text
+                                                 : t.c_str()},
+          {"rule", rule == std::string::npos ? std::string() : t.substr(rule + 6)},
+          {"detail", r.a},
+          {"time", iso8601_ms(r.wall_ns)},
+          {"carcass_id", r.carcass_id}};
       (void)outbox_.append(topics_.alarms, std::move(m));
       break;
     }

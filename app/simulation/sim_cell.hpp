@@ -108,7 +108,7 @@ class SimCell {
 
   // For tests and hooks.
   app::Cell& cell();
-  app::Journal* journal();  // null without one
+  app::Journal* journal();    // null without one
   mqtt::MqttSession* mqtt();  // null when [mqtt] is off or there is no journal
   [[nodiscard]] hal::Nanos now() const;
   [[nodiscard]] app::Phase phase() const;

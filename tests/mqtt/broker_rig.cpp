@@ -171,8 +171,17 @@ bool Child::start(const std::vector<std::string>& argv, const std::string& out_f
   return pid_ > 0;
 }
 
+bool Child::running() {
+  if (pid_ <= 0) return false;
+  int st = 0;
+  if (::waitpid(pid_, &st, WNOHANG) != pid_) return true;
+  pid_ = -1;
+  status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  return false;
+}
+
 int Child::wait(std::chrono::milliseconds timeout) {
-  if (pid_ <= 0) return -1;
+  if (pid_ <= 0) return status_;
   const auto until = std::chrono::steady_clock::now() + timeout;
   for (;;) {
     int st = 0;

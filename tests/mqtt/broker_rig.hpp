@@ -80,11 +80,13 @@ class Child {
   // Waits up to timeout; -1 if it did not end (then it is killed).
   int wait(std::chrono::milliseconds timeout);
   void kill9();
+  [[nodiscard]] bool running();  // has not ended yet
   [[nodiscard]] pid_t pid() const { return pid_; }
   ~Child() { kill9(); }
 
  private:
   pid_t pid_ = -1;
+  int status_ = -1;
 };
 
 // A socket listening on 127.0.0.1 that never accepts: the kernel completes

@@ -46,13 +46,11 @@ TEST(MqttConfig, RefusalsNameTheKey) {
   EXPECT_NE(refusal("broker = \"h:0\"\n" + names).find("mqtt.broker"), std::string::npos);
   EXPECT_NE(refusal("broker = \"h:1883\"\nsite = \"s\"\narea = \"a\"\nline = \"l\"\n").find("mqtt.cell"),
             std::string::npos);
-  EXPECT_NE(refusal("broker = \"h:1883\"\nsite = \"s/x\"\narea = \"a\"\nline = \"l\"\ncell = \"c\"\n")
-                .find("mqtt.site"),
-            std::string::npos);
-  EXPECT_NE(refusal("broker = \"h:1883\"\n" + names + "keepalive_s = 1\n").find("mqtt.keepalive_s"),
-            std::string::npos);
-  EXPECT_NE(refusal("broker = \"h:1883\"\n" + names + "protocol = \"3\"\n").find("mqtt.protocol"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal("broker = \"h:1883\"\nsite = \"s/x\"\narea = \"a\"\nline = \"l\"\ncell = \"c\"\n").find("mqtt.site"),
+      std::string::npos);
+  EXPECT_NE(refusal("broker = \"h:1883\"\n" + names + "keepalive_s = 1\n").find("mqtt.keepalive_s"), std::string::npos);
+  EXPECT_NE(refusal("broker = \"h:1883\"\n" + names + "protocol = \"3\"\n").find("mqtt.protocol"), std::string::npos);
   EXPECT_NE(refusal("broker = \"h:1883\"\n" + names + "cert_file = \"c.pem\"\n").find("mqtt.cert_file"),
             std::string::npos);
   EXPECT_NE(refusal("broker = \"h:1883\"\n" + names + "password_file = \"p\"\n").find("mqtt.password_file"),

@@ -17,12 +17,12 @@ using namespace std::chrono_literals;
 namespace {
 const std::string kPrefix = "plant1/lamb/line2/cell3/";
 
-#define REQUIRE_MOSQUITTO()                                                                  \
-  do {                                                                                       \
-    if (mosquitto_binary().empty()) {                                                        \
+#define REQUIRE_MOSQUITTO()                                                                    \
+  do {                                                                                         \
+    if (mosquitto_binary().empty()) {                                                          \
       if (in_ci()) FAIL() << "mosquitto is not installed (scripts/setup.sh test installs it)"; \
-      GTEST_SKIP() << "mosquitto is not installed (scripts/setup.sh test)";                  \
-    }                                                                                        \
+      GTEST_SKIP() << "mosquitto is not installed (scripts/setup.sh test)";                    \
+    }                                                                                          \
   } while (0)
 
 struct SimRun {
@@ -40,8 +40,8 @@ SimRun make_run(const std::string& name, int port, const std::string& extra = ""
 }
 
 std::vector<std::string> sim_args(const SimRun& r, int carcasses, const std::string& fault = "") {
-  std::vector<std::string> a = {OVICUT_BINARY, "sim",   "--config", r.config, "--carcasses", std::to_string(carcasses),
-                                "--out",       r.out,   "--report", r.report};
+  std::vector<std::string> a = {OVICUT_BINARY, "sim", "--config", r.config, "--carcasses", std::to_string(carcasses),
+                                "--out",       r.out, "--report", r.report};
   if (!fault.empty()) {
     a.push_back("--fault");
     a.push_back(fault);
@@ -100,7 +100,8 @@ TEST(MqttSim, ThreeCarcassesGiveThreeCycleRecordsMatchingReportAndJournal) {
   Child sim;
   ASSERT_TRUE(sim.start(sim_args(r, 3), r.dir + "/sim.log"));
   ASSERT_EQ(sim.wait(180s), 0) << slurp(r.dir + "/sim.log");
-  ASSERT_TRUE(sup.wait_for([](const std::vector<Message>& m) { return cycles_of(first_of_each_seq(m)).size() >= 3; }, 10s));
+  ASSERT_TRUE(
+      sup.wait_for([](const std::vector<Message>& m) { return cycles_of(first_of_each_seq(m)).size() >= 3; }, 10s));
 
   const auto msgs = first_of_each_seq(sup.messages());
   expect_in_order_none_missing(msgs);
@@ -234,18 +235,23 @@ TEST(MqttSim, BrokerKilledMidRunAndRestartedNothingLostInOrder) {
   std::this_thread::sleep_for(200ms);
   Child sim;
   ASSERT_TRUE(sim.start(sim_args(r, 3), r.dir + "/sim.log"));
-  ASSERT_TRUE(sup.wait_for([](const std::vector<Message>& m) { return !cycles_of(first_of_each_seq(m)).empty(); }, 120s))
+  ASSERT_TRUE(
+      sup.wait_for([](const std::vector<Message>& m) { return !cycles_of(first_of_each_seq(m)).empty(); }, 120s))
       << slurp(r.dir + "/sim.log");
+  const std::size_t before = cycles_of(first_of_each_seq(sup.messages())).size();
   broker.stop();
   std::this_thread::sleep_for(1500ms);  // the cell runs on; its records wait in the outbox
+  ASSERT_TRUE(sim.running()) << "the run ended during the outage: not mid-run";
   ASSERT_TRUE(broker.start());
   ASSERT_EQ(sim.wait(180s), 0) << slurp(r.dir + "/sim.log");
-  ASSERT_TRUE(sup.wait_for([](const std::vector<Message>& m) { return cycles_of(first_of_each_seq(m)).size() >= 3; }, 20s))
+  ASSERT_TRUE(
+      sup.wait_for([](const std::vector<Message>& m) { return cycles_of(first_of_each_seq(m)).size() >= 3; }, 20s))
       << "cycle records after the restart: " << cycles_of(first_of_each_seq(sup.messages())).size();
   const auto msgs = first_of_each_seq(sup.messages());
   expect_in_order_none_missing(msgs);
   const auto cycles = cycles_of(msgs);
   ASSERT_EQ(cycles.size(), 3u);
+  EXPECT_LT(before, 3u) << "records were still to come when the broker went";
   const auto report = nlohmann::json::parse(slurp(r.report));
   for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(cycles[i]["carcass_id"], report["carcasses"][i]["id"]);
 }
@@ -273,8 +279,8 @@ TEST(MqttSim, ControllerSigkilledWithRecordsInTheOutboxDeliversThemAfterRestart)
   Child again;
   ASSERT_TRUE(again.start(sim_args(r, 1), r.dir + "/sim2.log"));
   ASSERT_GE(again.wait(180s), 0) << slurp(r.dir + "/sim2.log");
-  ASSERT_TRUE(sup.wait_for([&](const std::vector<Message>& m) { return cycles_of(first_of_each_seq(m)).size() >= cycles_left + 1; },
-                           20s))
+  ASSERT_TRUE(sup.wait_for(
+      [&](const std::vector<Message>& m) { return cycles_of(first_of_each_seq(m)).size() >= cycles_left + 1; }, 20s))
       << slurp(r.dir + "/sim2.log");
   const auto msgs = first_of_each_seq(sup.messages());
   expect_in_order_none_missing(msgs);
