@@ -10,12 +10,17 @@
 #include <thread>
 
 #include "broker_rig.hpp"
+#include "sanitizer_scale.hpp"
 
 using namespace ovicut::test;
 using namespace std::chrono_literals;
 
 namespace {
 const std::string kPrefix = "plant1/lamb/line2/cell3/";
+// The three carcasses in the Release build; under the sanitizers
+// (3-10x slower, the same code paths) fewer, for CI's time budget.
+const int kCarcasses = ovicut::test::cases(3, 3);
+const int kRestartCarcasses = ovicut::test::kSanitized ? 2 : 3;  // at least one after the outage
 
 #define REQUIRE_MOSQUITTO()                                                                    \
   do {                                                                                         \
@@ -98,18 +103,19 @@ TEST(MqttSim, ThreeCarcassesGiveThreeCycleRecordsMatchingReportAndJournal) {
   ASSERT_TRUE(sup.wait_for([](const std::vector<Message>&) { return true; }, 200ms));
   std::this_thread::sleep_for(200ms);  // subscribed
   Child sim;
-  ASSERT_TRUE(sim.start(sim_args(r, 3), r.dir + "/sim.log"));
+  ASSERT_TRUE(sim.start(sim_args(r, kCarcasses), r.dir + "/sim.log"));
   ASSERT_EQ(sim.wait(180s), 0) << slurp(r.dir + "/sim.log");
-  ASSERT_TRUE(
-      sup.wait_for([](const std::vector<Message>& m) { return cycles_of(first_of_each_seq(m)).size() >= 3; }, 10s));
+  ASSERT_TRUE(sup.wait_for(
+      [](const std::vector<Message>& m) { return cycles_of(first_of_each_seq(m)).size() >= std::size_t(kCarcasses); },
+      10s));
 
   const auto msgs = first_of_each_seq(sup.messages());
   expect_in_order_none_missing(msgs);
   const auto cycles = cycles_of(msgs);
   const auto report = nlohmann::json::parse(slurp(r.report));
-  ASSERT_EQ(cycles.size(), 3u);
-  ASSERT_EQ(report["carcasses"].size(), 3u);
-  for (std::size_t i = 0; i < 3; ++i) {
+  ASSERT_EQ(cycles.size(), std::size_t(kCarcasses));
+  ASSERT_EQ(report["carcasses"].size(), std::size_t(kCarcasses));
+  for (std::size_t i = 0; i < std::size_t(kCarcasses); ++i) {
     const auto& c = cycles[i];
     const auto& rep = report["carcasses"][i];
     EXPECT_EQ(c["carcass_id"], rep["id"]) << c.dump();
@@ -128,7 +134,7 @@ TEST(MqttSim, ThreeCarcassesGiveThreeCycleRecordsMatchingReportAndJournal) {
   }
   // The journal has the same three carcass ends.
   const std::string journal = slurp(r.out + "/ovicut.journal");
-  EXPECT_EQ(count_lines_with(journal, "type=carcass_end"), 3u);
+  EXPECT_EQ(count_lines_with(journal, "type=carcass_end"), std::size_t(kCarcasses));
   for (const auto& c : cycles)
     EXPECT_NE(journal.find("carcass=" + std::to_string(c["carcass_id"].get<int>()) + " type=carcass_end"),
               std::string::npos);
@@ -165,9 +171,9 @@ TEST(MqttSim, ThreeCarcassesGiveThreeCycleRecordsMatchingReportAndJournal) {
     EXPECT_TRUE(m.retained) << m.topic << " is not retained";
     const auto j = m.json();
     if (m.topic == kPrefix + "counters") {
-      EXPECT_EQ(j["ProdProcessedCount"], 3);
+      EXPECT_EQ(j["ProdProcessedCount"], kCarcasses);
       EXPECT_EQ(j["ProdDefectiveCount"], 0);
-      EXPECT_EQ(j["completed"], 3);
+      EXPECT_EQ(j["completed"], kCarcasses);
       EXPECT_GT(j["carcasses_per_hour"].get<double>(), 0);
     } else if (m.topic == kPrefix + "status") {
       EXPECT_EQ(j["state"], report["end_state"]);
@@ -234,7 +240,7 @@ TEST(MqttSim, BrokerKilledMidRunAndRestartedNothingLostInOrder) {
   ASSERT_TRUE(sup.start());
   std::this_thread::sleep_for(200ms);
   Child sim;
-  ASSERT_TRUE(sim.start(sim_args(r, 3), r.dir + "/sim.log"));
+  ASSERT_TRUE(sim.start(sim_args(r, kRestartCarcasses), r.dir + "/sim.log"));
   ASSERT_TRUE(
       sup.wait_for([](const std::vector<Message>& m) { return !cycles_of(first_of_each_seq(m)).empty(); }, 120s))
       << slurp(r.dir + "/sim.log");
@@ -244,16 +250,20 @@ TEST(MqttSim, BrokerKilledMidRunAndRestartedNothingLostInOrder) {
   ASSERT_TRUE(sim.running()) << "the run ended during the outage: not mid-run";
   ASSERT_TRUE(broker.start());
   ASSERT_EQ(sim.wait(180s), 0) << slurp(r.dir + "/sim.log");
-  ASSERT_TRUE(
-      sup.wait_for([](const std::vector<Message>& m) { return cycles_of(first_of_each_seq(m)).size() >= 3; }, 20s))
+  ASSERT_TRUE(sup.wait_for(
+      [](const std::vector<Message>& m) {
+        return cycles_of(first_of_each_seq(m)).size() >= std::size_t(kRestartCarcasses);
+      },
+      20s))
       << "cycle records after the restart: " << cycles_of(first_of_each_seq(sup.messages())).size();
   const auto msgs = first_of_each_seq(sup.messages());
   expect_in_order_none_missing(msgs);
   const auto cycles = cycles_of(msgs);
-  ASSERT_EQ(cycles.size(), 3u);
-  EXPECT_LT(before, 3u) << "records were still to come when the broker went";
+  ASSERT_EQ(cycles.size(), std::size_t(kRestartCarcasses));
+  EXPECT_LT(before, std::size_t(kRestartCarcasses)) << "records were still to come when the broker went";
   const auto report = nlohmann::json::parse(slurp(r.report));
-  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(cycles[i]["carcass_id"], report["carcasses"][i]["id"]);
+  for (std::size_t i = 0; i < std::size_t(kRestartCarcasses); ++i)
+    EXPECT_EQ(cycles[i]["carcass_id"], report["carcasses"][i]["id"]);
 }
 
 TEST(MqttSim, ControllerSigkilledWithRecordsInTheOutboxDeliversThemAfterRestart) {
