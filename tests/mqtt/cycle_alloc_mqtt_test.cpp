@@ -1,7 +1,7 @@
 // The allocation counter of tests/cell_sim with the MQTT publisher on, the
 // journal feeding the outbox and a real broker taking the records: still no
 // heap allocation on the control cycle's thread (the journal's writer and
-// the publisher's thread allocate, off it).
+// the publisher's thread allocate, off it). Over MQTT 5.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -36,6 +36,7 @@ TEST(MqttCycleAllocation, NoneOnTheCycleWithThePublisherOn) {
   cfg.mqtt.line = "line2";
   cfg.mqtt.cell = "cell3";
   cfg.mqtt.client_id = "ovicut-alloc";
+  cfg.mqtt.protocol = 5;  // MQTT 5 here, 3.1.1 in the broker tests
   const std::string dir = test::make_temp_dir("alloc");
   simulation::SimRunOptions o;
   o.carcasses = 1;

@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "app/mqtt/mqtt_session.hpp"
 #include "broker_rig.hpp"
+#include "config/loader.hpp"
 
 using ovicut::mqtt::Outbox;
 using ovicut::mqtt::OutboxEntry;
@@ -100,4 +102,28 @@ TEST(MqttOutbox, FullDropsNewRaisesAnAlarmAndClearsItWhenDrained) {
   EXPECT_EQ(cleared["event"], "cleared");
   EXPECT_EQ(cleared["last_dropped_seq"], 13);
   for (std::size_t i = 1; i < sent.size(); ++i) EXPECT_GT(sent[i].seq, sent[i - 1].seq);
+}
+
+// A password others can read is refused at start-up, naming the key.
+TEST(MqttSession, PasswordFileReadableByOthersIsRefused) {
+  const std::string dir = ovicut::test::make_temp_dir("session-pw");
+  const std::string pw = dir + "/mqtt.password";
+  std::ofstream(pw) << "secret\n";
+  std::filesystem::permissions(pw, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
+                                       std::filesystem::perms::others_read);
+  auto cfg = ovicut::config::load_embedded_sim();
+  cfg.mqtt.broker = "127.0.0.1:1";
+  cfg.mqtt.site = cfg.mqtt.area = cfg.mqtt.line = cfg.mqtt.cell = "x";
+  cfg.mqtt.username = "cell";
+  cfg.mqtt.password_file = pw;
+  try {
+    (void)ovicut::mqtt::MqttSession::create(cfg, dir + "/ovicut.journal", "");
+    ADD_FAILURE() << "accepted a password file of mode 0604";
+  } catch (const ovicut::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("mqtt.password_file"), std::string::npos) << e.what();
+  }
+  std::filesystem::permissions(pw, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  EXPECT_NE(ovicut::mqtt::MqttSession::create(cfg, dir + "/ovicut.journal", ""), nullptr);
+  cfg.mqtt.broker.clear();
+  EXPECT_EQ(ovicut::mqtt::MqttSession::create(cfg, dir + "/ovicut.journal", ""), nullptr) << "no broker: off";
 }
