@@ -3,8 +3,6 @@
 #include <cstdio>
 #include <cstring>
 
-#include "app/cell/packml.hpp"
-#include "app/cell/phases.hpp"
 #include "app/control/control_request.hpp"
 #include "app/mqtt/mqtt_time.hpp"
 #include "app/safety/alarms.hpp"
