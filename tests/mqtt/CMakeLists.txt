@@ -6,7 +6,7 @@ target_link_libraries(ovicut_mqtt_rig PUBLIC ovicut_config PkgConfig::MOSQUITTO 
   PRIVATE ovicut_warnings)
 target_include_directories(ovicut_mqtt_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 
-ovicut_test(mqtt_unit_test SOURCES outbox_test.cpp mqtt_config_test.cpp LINKS ovicut_mqtt ovicut_mqtt_rig LABELS unit)
+ovicut_test(mqtt_unit_test SOURCES outbox_test.cpp mqtt_config_test.cpp record_tap_test.cpp LINKS ovicut_mqtt ovicut_mqtt_rig LABELS unit)
 ovicut_test(mqtt_timing_test SOURCES cycle_timing_test.cpp LINKS ovicut_app_sim ovicut_mqtt_rig LABELS sim)
 ovicut_test(mqtt_broker_test SOURCES sim_on_broker_test.cpp LINKS ovicut_mqtt_rig ovicut_test_support LABELS sim)
 target_compile_definitions(mqtt_broker_test PRIVATE OVICUT_BINARY="$<TARGET_FILE:ovicut>")
