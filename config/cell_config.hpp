@@ -79,13 +79,15 @@ struct RobotLinkConfig {
 // ---- robots -------------------------------------------------------------------
 
 struct RobotModelConfig {
-  std::string model;        // e.g. "IRB 1600-10/1.45"
-  OpwParameters opw;        // offsets in rad
-  JointLimits limits;       // rad
-  Joints joint_speed{};     // rad/s, for motion-time estimates in the simulator
-  Joints park{};            // rad: the park joint position, in the safe zone
-  double speed_mm_s = 250;  // Cartesian speed for cut paths (RAPID speeddata)
-  int zone_mm = 1;          // RAPID zonedata between waypoints
+  std::string model;          // e.g. "IRB 1600-10/1.45"
+  OpwParameters opw;          // offsets in rad
+  JointLimits limits;         // rad
+  Joints joint_speed{};       // rad/s, for motion-time estimates in the simulator
+  Joints joint_accel{};       // rad/s^2: the simulator's trapezoidal joint moves (docs/cell.md)
+  Joints park{};              // rad: the park joint position, in the safe zone
+  double speed_mm_s = 250;    // Cartesian speed for cut paths (RAPID speeddata)
+  double accel_mm_s2 = 1000;  // Cartesian acceleration along paths (and through zones)
+  int zone_mm = 1;            // RAPID zonedata between waypoints
 };
 
 // ---- scanning -----------------------------------------------------------------

@@ -68,10 +68,12 @@ void load_robot_model(Section s, RobotModelConfig& r) {
     l.finish();
   }
   r.joint_speed = joints_deg(s, "joint_speed_deg_s", 1, 1000);
+  r.joint_accel = joints_deg(s, "joint_accel_deg_s2", 1, 100000);
   r.park = joints_deg(s, "park_deg", -720, 720);
   if (!r.limits.contains(r.park))
     s.fail("park_deg", "is outside the joint limits (expected a park position within [limits])");
   r.speed_mm_s = s.real("speed_mm_s", 1, 5000);
+  r.accel_mm_s2 = s.real("accel_mm_s2", 1, 100000);
   r.zone_mm = s.int32("zone_mm", 0, 200);
   s.finish();
 }

@@ -50,7 +50,10 @@ RobotSimulator::RobotSimulator(const RobotSimConfig& cfg, hal::CanBus& bus) : cf
   ids_.node = static_cast<std::uint8_t>(cfg.link.node_id);
   for (double& v : cfg_.model.joint_speed)
     if (v <= 0) v = cfg_.default_joint_speed_rad_s;
+  for (std::size_t i = 0; i < 6; ++i)
+    if (cfg_.model.joint_accel[i] <= 0) cfg_.model.joint_accel[i] = cfg_.model.joint_speed[i] / cfg_.default_ramp_s;
   path_.resize(std::min<std::size_t>(std::max<std::size_t>(cfg.max_waypoints, 1), kMaxWaypointsOnWire));
+  vertex_v_.resize(path_.size());
   q_ = cfg_.model.park;
   flange_ = kin::forward(cfg_.model.opw, q_);
   const hal::CanFilter filters[] = {{ids_.id(Function::Command), 0x7FF, false},
@@ -268,6 +271,8 @@ AckResult RobotSimulator::execute(RobotCommand cmd, std::int32_t arg) {
       progress_ = 0;
       seg_ = 0;
       seg_s_ = 0;
+      path_v_ = 0;
+      plan_path_speeds();
       start_joint_move(ik->q, Phase::PathApproach);
       return AckResult::Accepted;
     }

@@ -4,11 +4,15 @@
 // hal::CanBus. Stepped by step(now); no threads, no sleeps, no allocation
 // after construction.
 //
-// Motion: joint interpolation between targets (algo/kinematics/opw.hpp: IK
-// nearest to the current joints, time = the slowest axis at its configured
-// speed, times speed_scale), cut paths along the tool positions at the
-// model's Cartesian speed (speed_mm_s) with orientation slerped, progress =
-// waypoints passed. Park (the model's park joints) is the safe zone. At
+// Motion: joint moves between targets (algo/kinematics/opw.hpp: IK nearest
+// to the current joints) as synchronised trapezoids that honour every axis's
+// speed and acceleration (algo/kinematics/trapezoid.hpp); paths along the
+// tool positions at the model's Cartesian speed (speed_mm_s) and
+// acceleration (accel_mm_s2), orientation slerped: from rest at the first
+// waypoint to rest at the last, through each inner waypoint at the speed its
+// zone allows (zone_mm: a blend arc tangent to both segments, taken at
+// sqrt(accel * radius); zone 0 stops there); progress = waypoints passed.
+// speed_scale > 1 runs every profile that much faster. Park (the model's park joints) is the safe zone. At
 // standstill after every move and on RequestPose it reports the flange pose
 // (FK, plus optional Gaussian noise). It watches the controller's heartbeat:
 // silent past the timeout, it stops and (if it was moving) faults with
@@ -35,6 +39,7 @@
 #include <vector>
 
 #include "algo/base/pose.hpp"
+#include "algo/kinematics/trapezoid.hpp"
 #include "config/cell_config.hpp"
 #include "drivers/robot_link/protocol.hpp"
 #include "hal/can_bus.hpp"
@@ -50,6 +55,7 @@ struct RobotSimConfig {
   Pose tool;                        // {U} in {E}: paths are tool poses
   Pose path_frame;                  // the paths' frame in the robot base ({O2} = base for the cutting robot)
   double default_joint_speed_rad_s = deg2rad(90);  // where model.joint_speed is 0
+  double default_ramp_s = 0.5;                     // where model.joint_accel is 0: full speed in this time
   double speed_scale = 1.0;                        // > 1: faster than the model
   double noise_mm = 0, noise_deg = 0;              // reported-pose noise (standard deviations)
   // Reported-pose noise while standing at a calibration pose (GoCalibPose),
@@ -124,6 +130,8 @@ class RobotSimulator {
   void send_pose();
   std::uint8_t status_bits() const;
   Pose path_flange(std::size_t i) const;
+  void plan_path_speeds();  // vertex_v_: the speed allowed at each waypoint
+  double speed_scale() const;
 
   RobotSimConfig cfg_;
   hal::CanBus& bus_;
@@ -150,6 +158,7 @@ class RobotSimulator {
   Joints q_{}, q_from_{}, q_to_{};
   Pose flange_;
   hal::Nanos move_t_ = 0, move_T_ = 0;
+  kin::Trapezoid move_profile_;  // joint moves (normalised) and the retract (mm)
   bool in_position_ = true, path_done_ = false, after_dwell_pending_ = false;
   std::uint8_t target_ = 0;
   hal::Nanos dwell_left_ = 0, dwell_total_ = 0, pending_dwell_ = 0;
@@ -164,7 +173,9 @@ class RobotSimulator {
   bool path_loaded_ = false;
   int path_id_ = -1;
   std::size_t seg_ = 0;
-  double seg_s_ = 0;  // mm along the current segment
+  double seg_s_ = 0;              // mm along the current segment
+  double path_v_ = 0;             // mm/s now
+  std::vector<double> vertex_v_;  // reserved: mm/s allowed at each waypoint
   std::uint16_t progress_ = 0;
   // Reception.
   bool rx_active_ = false, rx_broken_ = false;

@@ -4,7 +4,7 @@ set(RL_LINKS ovicut_sim ovicut_drivers ovicut_hal ovicut_algo ovicut_config)
 ovicut_test(robot_link_codec_test SOURCES codec_test.cpp fuzz_test.cpp golden_frames_test.cpp LINKS ${RL_LINKS} LABELS unit)
 ovicut_test(socketcan_error_test SOURCES socketcan_error_test.cpp LINKS ovicut_hal LABELS unit)
 ovicut_test(virtual_can_bus_test SOURCES virtual_can_bus_test.cpp LINKS ${RL_LINKS} ovicut_test_support LABELS unit)
-ovicut_test(robot_link_sim_test SOURCES robot_link_sim_test.cpp robot_link_faults_test.cpp LINKS ${RL_LINKS} LABELS sim)
+ovicut_test(robot_link_sim_test SOURCES robot_link_sim_test.cpp robot_link_faults_test.cpp robot_motion_profile_test.cpp LINKS ${RL_LINKS} LABELS sim)
 ovicut_test(robot_link_alloc_test SOURCES robot_link_alloc_test.cpp LINKS ${RL_LINKS} ovicut_test_support LABELS sim)
 
 # The programs the qemu guest runs (a busybox initramfs, no shared libraries)
