@@ -111,6 +111,8 @@ class Cell final : public drivers::CommandGate {
 
   [[nodiscard]] State state() const { return state_; }
   [[nodiscard]] Phase phase() const { return phase_; }
+  // The phase's scan pose or cut id (as on_phase gave it; -1 for none).
+  [[nodiscard]] int phase_index() const { return phase_index_; }
   [[nodiscard]] std::uint32_t carcass_id() const { return carcass_id_; }
   [[nodiscard]] const AlarmList& alarms() const { return alarms_; }
   [[nodiscard]] const InterlockInputs& interlock_inputs() const { return in_; }
@@ -175,6 +177,7 @@ class Cell final : public drivers::CommandGate {
   State state_ = State::Stopped;
   Phase phase_ = Phase::None;
   hal::Nanos now_ = 0, phase_start_ = 0, state_start_ = 0, carcass_start_ = 0;
+  int phase_index_ = -1;
   drivers::VtInputs vt_in_{};
   InterlockInputs in_{};
   AlarmList alarms_;

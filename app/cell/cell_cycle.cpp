@@ -10,6 +10,7 @@ namespace ovicut::app {
 
 void Cell::set_phase(Phase p, hal::Nanos now, int index) {
   phase_ = p;
+  phase_index_ = index;
   phase_start_ = now;
   command_sent_ = false;
   obs_.on_phase(p, carcass_id_, index, now);

@@ -75,6 +75,7 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   c_sim->add_option("--fault", sim.fault, "inject a simulator fault ('list' lists them)")->type_name("NAME");
   c_sim->add_option("--report", sim.report, "write the simulation report (JSON)")->type_name("FILE");
+  c_sim->add_option("--timeline", sim.timeline, "write an SVG timeline of one carcass cycle")->type_name("FILE");
   c_sim->add_option("--valve-terminal", sim.valve_terminal, "use an external Modbus TCP valve terminal")
       ->type_name("HOST:PORT");
   c_sim->add_flag("--realtime", sim.realtime, "run simulated time at wall-clock speed");

@@ -18,6 +18,7 @@
 #include "app/cli/commands.hpp"
 #include "app/runtime/memory_lock.hpp"
 #include "app/cli/exit_codes.hpp"
+#include "app/simulation/cycle_timing.hpp"
 #include "app/simulation/sim_cell.hpp"
 #include "algo/calib/so3.hpp"
 #include "app/support/atomic_file.hpp"
@@ -126,7 +127,7 @@ void print_calibration(const CalibSummary& c) {
               static_cast<unsigned long long>(c.interlock_violations));
 }
 
-std::string report_json(const SimRunResult& r, const CalibSummary& cal) {
+std::string report_json(const SimRunResult& r, const CalibSummary& cal, const CycleTiming* timing = nullptr) {
   nlohmann::json j;
   if (cal.ran) {
     j["calibration"] = {
@@ -158,6 +159,8 @@ std::string report_json(const SimRunResult& r, const CalibSummary& cal) {
                                {"not_monitored", r.coverage.list(sim::Watched::Not)},
                                {"partly_monitored", r.coverage.list(sim::Watched::Partly)},
                                {"why", r.coverage.why}};
+  // Where each carcass's time went (phases) and the carcasses per hour.
+  if (timing != nullptr) j["cycle_timing"] = timing->report();
   j["end_state"] = r.end_state;
   j["sim_time_s"] = r.sim_seconds;
   j["wall_time_s"] = r.wall_seconds;
@@ -232,8 +235,15 @@ int run_sim(const config::CellConfig& cfg, const SimOptions& o) {
   }
   // --hmi: the web page is the operator; the run lasts until SIGINT/SIGTERM.
   auto hmi = start_sim_hmi(cfg, o, ro);
+  // The phase times and the timeline, sampled after every step.
+  CycleTiming timing;
+  ro.on_step = [&timing, inner = ro.on_step](SimCell& sc) {
+    if (inner) inner(sc);
+    timing.sample(sc);
+  };
   SimCell sim(cfg, ro);
   const SimRunResult r = sim.run();
+  timing.finish(hal::ns_to_s(sim.now()));
   if (hmi) hmi->stop();
   // Summary.
   std::map<std::string, int> alarm_counts;
@@ -261,9 +271,16 @@ int run_sim(const config::CellConfig& cfg, const SimOptions& o) {
       r.sim_seconds, r.wall_seconds, violations.c_str(), r.end_state.c_str());
   for (const auto& [code, n] : alarm_counts) std::printf("  alarm %s x%d\n", code.c_str(), n);
   for (const auto& v : r.violations) std::printf("  violation %s\n", v.c_str());
+  std::printf("%s", timing.summary().c_str());
   std::printf("  plans, calib.json and the journal are in %s/\n", o.out_dir.c_str());
   if (!o.report.empty()) {
-    if (auto w = app::write_file_atomically(o.report, report_json(r, calib)); !w)
+    if (auto w = app::write_file_atomically(o.report, report_json(r, calib, &timing)); !w)
+      throw EnvironmentError("ovicut sim: " + w.error().what);
+  }
+  if (!o.timeline.empty()) {
+    const std::string svg = timing.timeline_svg();
+    if (svg.empty()) throw EnvironmentError("ovicut sim: --timeline: no carcass cycle to draw");
+    if (auto w = app::write_file_atomically(o.timeline, svg); !w)
       throw EnvironmentError("ovicut sim: " + w.error().what);
   }
   return r.ok ? kExitOk : kExitFailed;

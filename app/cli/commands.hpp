@@ -34,6 +34,7 @@ struct SimOptions {
   int carcasses = 1;
   std::string fault;  // empty: none; "list": list the faults
   std::string report;
+  std::string timeline;        // SVG timeline of one carcass cycle
   std::string valve_terminal;  // HOST:PORT of an external terminal
   bool realtime = false;
   bool calibrate = false;  // run the calibration mode first

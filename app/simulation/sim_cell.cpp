@@ -298,6 +298,8 @@ app::Cell& SimCell::cell() { return *p_->cell; }
 app::Journal* SimCell::journal() { return p_->journal.get(); }
 hal::Nanos SimCell::now() const { return p_->clock.now(); }
 app::Phase SimCell::phase() const { return p_->cell->phase(); }
+const sim::RobotSimulator& SimCell::scan_robot() const { return *p_->scan_robot; }
+const sim::RobotSimulator& SimCell::cut_robot() const { return *p_->cut_robot; }
 void SimCell::inject(const std::string& fault) { p_->apply_fault(fault); }
 
 SimRunResult SimCell::run() {

@@ -24,6 +24,10 @@
 #include "config/cell_config.hpp"
 #include "sim/plant_monitor/plant_monitor.hpp"
 
+namespace ovicut::sim {
+class RobotSimulator;
+}
+
 namespace ovicut::simulation {
 
 enum class SimValveTerminal { Tcp, InProcess, External };
@@ -107,6 +111,9 @@ class SimCell {
   app::Journal* journal();  // null without one
   [[nodiscard]] hal::Nanos now() const;
   [[nodiscard]] app::Phase phase() const;
+  // The plant's robots, as the plant monitor sees them (the cycle timeline).
+  [[nodiscard]] const sim::RobotSimulator& scan_robot() const;
+  [[nodiscard]] const sim::RobotSimulator& cut_robot() const;
   void inject(const std::string& fault);
   bool measure_steps = false;
 
