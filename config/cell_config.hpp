@@ -90,6 +90,13 @@ struct RobotModelConfig {
   int zone_mm = 1;            // RAPID zonedata between waypoints
 };
 
+// Transits (cutter off, outside the carcass's grown box) run at this many
+// times the cut speed, blended with this zone: the RAPID program's vTransit
+// and z10 (app/planning/plan_rapid.cpp); the robot simulator runs the
+// transit paths (even path ids) the same way.
+inline constexpr double kTransitSpeedFactor = 4.0;
+inline constexpr int kTransitZoneMm = 10;
+
 // ---- scanning -----------------------------------------------------------------
 
 struct ScanPose {

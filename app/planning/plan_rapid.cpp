@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "algo/kinematics/opw.hpp"
+#include "config/cell_config.hpp"
 
 namespace ovicut::app {
 namespace {
@@ -47,7 +48,7 @@ std::string plan_rapid_text(const plan::Plan& plan, const RapidOptions& o) {
       o.tool.t.x(), o.tool.t.y(), o.tool.t.z(), tq.w(), tq.x(), tq.y(), tq.z(), o.tool_mass_kg, o.tool.t.z() / 2);
   s += "  PERS wobjdata wCell := [FALSE,TRUE,\"\",[[0,0,0],[1,0,0,0]],[[0,0,0],[1,0,0,0]]];\n";
   fmt(s, "  CONST speeddata vCut := [%.1f,500,5000,1000];\n", o.speed_mm_s);
-  fmt(s, "  CONST speeddata vTransit := [%.1f,500,5000,1000];\n", 4 * o.speed_mm_s);
+  fmt(s, "  CONST speeddata vTransit := [%.1f,500,5000,1000];\n", config::kTransitSpeedFactor * o.speed_mm_s);
   const double z = o.zone_mm;
   fmt(s, "  CONST zonedata zCut := [FALSE,%.2f,%.2f,%.2f,%.3f,%.2f,%.3f];\n", z, 1.5 * z, 1.5 * z, 0.15 * z, 1.5 * z,
       0.15 * z);
@@ -69,8 +70,8 @@ std::string plan_rapid_text(const plan::Plan& plan, const RapidOptions& o) {
     fmt(s, "\n  PROC Cut%d()\n", c.id);
     if (!c.via.empty()) s += "    ConfL \\Off;\n";
     for (std::size_t i = 0; i < c.via.size(); ++i)
-      fmt(s, "    MoveL %s_via%zu, vTransit, z10, tCutter \\WObj:=wCell;\n", pre.c_str(), i);
-    fmt(s, "    MoveL %s_app, vTransit, z10, tCutter \\WObj:=wCell;\n", pre.c_str());
+      fmt(s, "    MoveL %s_via%zu, vTransit, z%d, tCutter \\WObj:=wCell;\n", pre.c_str(), i, config::kTransitZoneMm);
+    fmt(s, "    MoveL %s_app, vTransit, z%d, tCutter \\WObj:=wCell;\n", pre.c_str(), config::kTransitZoneMm);
     s += "    ConfL \\On;\n";
     for (std::size_t i = 0; i < c.waypoints.size(); ++i) {
       const bool first = i == 0, last = i + 1 == c.waypoints.size();
@@ -79,7 +80,7 @@ std::string plan_rapid_text(const plan::Plan& plan, const RapidOptions& o) {
       if (first) s += "    SetDO doPathDone, 0;\n    SetDO doPathStarted, 1;\n";
       if (last) s += "    SetDO doPathStarted, 0;\n    SetDO doPathDone, 1;\n";
     }
-    fmt(s, "    MoveL %s_ret, vTransit, z10, tCutter \\WObj:=wCell;\n  ENDPROC\n", pre.c_str());
+    fmt(s, "    MoveL %s_ret, vTransit, z%d, tCutter \\WObj:=wCell;\n  ENDPROC\n", pre.c_str(), config::kTransitZoneMm);
   }
   s += "ENDMODULE\n";
   return s;

@@ -19,6 +19,14 @@ Pose RobotSimulator::path_flange(std::size_t i) const {
 
 double RobotSimulator::speed_scale() const { return std::max(cfg_.speed_scale, 1e-6); }
 
+// A cut (odd id) at the cut speed and zone; a transit (even id), the cutter
+// off, as the RAPID program moves it (vTransit, z10: config/cell_config.hpp).
+double RobotSimulator::path_speed() const {
+  const double v = std::max(cfg_.model.speed_mm_s, 1e-3) * speed_scale();
+  return path_id_ % 2 == 0 ? config::kTransitSpeedFactor * v : v;
+}
+int RobotSimulator::path_zone_mm() const { return path_id_ % 2 == 0 ? config::kTransitZoneMm : cfg_.model.zone_mm; }
+
 bool RobotSimulator::start_joint_move(const Joints& target, Phase phase) {
   q_from_ = q_;
   q_to_ = target;
@@ -43,8 +51,9 @@ void RobotSimulator::plan_path_speeds() {
   // acceleration within the model's; then backwards, what braking in time for
   // the next waypoint allows.
   const double k = speed_scale();
-  const double vmax = std::max(cfg_.model.speed_mm_s, 1e-3) * k;
+  const double vmax = path_speed();
   const double acc = std::max(cfg_.model.accel_mm_s2, 1e-3) * k * k;
+  const double zone = path_zone_mm();
   const std::size_t n = path_n_;
   if (n == 0) return;
   for (std::size_t i = 0; i < n; ++i) vertex_v_[i] = vmax;
@@ -57,12 +66,12 @@ void RobotSimulator::plan_path_speeds() {
     if (l1 < 1e-9 || l2 < 1e-9) continue;
     const double phi = std::acos(std::clamp(u1.dot(u2) / (l1 * l2), -1.0, 1.0));
     if (phi < 1e-6) continue;
-    if (cfg_.model.zone_mm <= 0) {
+    if (zone <= 0) {
       vertex_v_[i] = 0;
       continue;
     }
     // The zone is cut to half of either segment, as a robot controller does.
-    const double z = std::min({static_cast<double>(cfg_.model.zone_mm), 0.5 * l1, 0.5 * l2});
+    const double z = std::min({zone, 0.5 * l1, 0.5 * l2});
     const double radius = z / std::tan(0.5 * phi);
     vertex_v_[i] = std::min(vmax, std::sqrt(acc * radius));
   }
@@ -161,7 +170,7 @@ void RobotSimulator::advance(hal::Nanos dt) {
       // Sub-steps of at most 1 ms: accelerate toward the speed the next
       // waypoint allows from here (vertex_v_ and braking), never above it.
       const double acc = std::max(cfg_.model.accel_mm_s2, 1e-3) * speed_scale() * speed_scale();
-      const double vmax = std::max(cfg_.model.speed_mm_s, 1e-3) * speed_scale();
+      const double vmax = path_speed();
       double t_left = hal::ns_to_s(dt);
       while (t_left > 1e-12 && seg_ + 1 < path_n_) {
         const Pose a = from_wire(path_[seg_]), b = from_wire(path_[seg_ + 1]);

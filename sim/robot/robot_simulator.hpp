@@ -12,6 +12,8 @@
 // waypoint to rest at the last, through each inner waypoint at the speed its
 // zone allows (zone_mm: a blend arc tangent to both segments, taken at
 // sqrt(accel * radius); zone 0 stops there); progress = waypoints passed.
+// Transits (even path ids, the cutter off) run as the RAPID program moves
+// them: kTransitSpeedFactor times the speed, zone kTransitZoneMm.
 // speed_scale > 1 runs every profile that much faster. Park (the model's park joints) is the safe zone. At
 // standstill after every move and on RequestPose it reports the flange pose
 // (FK, plus optional Gaussian noise). It watches the controller's heartbeat:
@@ -132,6 +134,8 @@ class RobotSimulator {
   Pose path_flange(std::size_t i) const;
   void plan_path_speeds();  // vertex_v_: the speed allowed at each waypoint
   double speed_scale() const;
+  double path_speed() const;  // mm/s of the loaded path: cut or transit
+  int path_zone_mm() const;
 
   RobotSimConfig cfg_;
   hal::CanBus& bus_;
