@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include <cmath>
 
 #include "config/loader.hpp"
@@ -42,7 +45,7 @@ TEST(ConfigLoad, EmbeddedSimConfigLoads) {
 }
 
 TEST(ConfigLoad, ShippedFilesLoad) {
-  for (const char* name : {"/config/cell.sim.toml", "/config/cell.example.toml"}) {
+  for (const char* name : {"/config/cell.sim.toml", "/config/cell.example.toml", "/config/cell.fastscan.toml"}) {
     SCOPED_TRACE(name);
     const std::string path = std::string(OVICUT_SOURCE_DIR) + name;
     EXPECT_NO_THROW({
@@ -57,6 +60,29 @@ TEST(ConfigLoad, EmbeddedEqualsShippedFile) {
   const auto b = config::load_file(std::string(OVICUT_SOURCE_DIR) + "/config/cell.sim.toml");
   EXPECT_EQ(a.scan.poses.size(), b.scan.poses.size());
   EXPECT_EQ(a.name, b.name);
+}
+
+TEST(ConfigLoad, FastScanDiffersOnlyInTheHold) {
+  // The fast-scanner file is the simulator's file with a 0.3 s hold: compare
+  // the text with the name, the header comment and the hold put back.
+  const auto read = [](const std::string& path) {
+    std::ifstream f(path);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+  };
+  const auto body = [](std::string t) { return t.substr(t.find("name = ")); };
+  std::string fast = body(read(std::string(OVICUT_SOURCE_DIR) + "/config/cell.fastscan.toml"));
+  const std::string sim = body(read(std::string(OVICUT_SOURCE_DIR) + "/config/cell.sim.toml"));
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"name = \"sim-cell-fastscan\"", "name = \"sim-cell\""},
+        {"hold_s = 0.3\n", "hold_s = 2.0\n"}}) {
+    const auto at = fast.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    fast.replace(at, from.size(), to);
+  }
+  EXPECT_EQ(fast, sim);
+  EXPECT_DOUBLE_EQ(config::load_file(std::string(OVICUT_SOURCE_DIR) + "/config/cell.fastscan.toml").scan.hold_s, 0.3);
 }
 
 TEST(ConfigLoad, ScannerTransport) {
