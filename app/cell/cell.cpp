@@ -73,6 +73,7 @@ void Cell::step(hal::Nanos now) {
   InterlockMutator::blind(*this);
   judge_alarms(now);
   step_state(now);
+  poll_sterilise(now);  // the dwell may end in any state (Suspended between carcasses)
   InterlockMutator::act(*this, now);
   write_outputs(now);
 }
@@ -128,6 +129,7 @@ void Cell::raise(AlarmCode c, hal::Nanos now, std::int32_t detail, const char* r
 void Cell::stop_motion() {
   cutter_cmd_ = false;
   in_cut_window_ = false;
+  sterilising_ = false;  // a stopped dwell has not sterilised the blade
   (void)scan_link_.stop();
   (void)cut_link_.stop();
 }

@@ -128,6 +128,8 @@ class Cell final : public drivers::CommandGate {
   [[nodiscard]] const drivers::ClampBank& clamps() const { return clamps_; }
   [[nodiscard]] const drivers::SafetyInputs& safety() const { return safety_; }
   [[nodiscard]] bool fresh_scan() const { return fresh_scan_; }
+  // A Sterilise dwell is running (it overlaps the next carcass).
+  [[nodiscard]] bool sterilising() const { return sterilising_; }
   // Both robots stopped and the cutter off, whatever the state (shutdown).
   void stop_robots_and_cutter() { stop_motion(); }
   // Ends the current carcass as aborted (simulator: nobody answers a Hold).
@@ -212,6 +214,14 @@ class Cell final : public drivers::CommandGate {
   bool mutant_acted_ = false, mutant_outputs_ = false;  // InterlockMutator
   bool blade_in_ = false;                               // a cut path was started and has not reached its retract
   bool retract_sent_ = false;
+  // The blade's sterilisation overlaps the next carcass (docs/cell.md,
+  // "Throughput"): the dwell runs at the park while the clamps open, the next
+  // carcass hangs, is clamped and scanned; the next cut waits for it.
+  bool sterilising_ = false;  // a Sterilise dwell is running
+  bool blade_clean_ = true;   // sterilised since the last cut (assumed at start)
+  hal::Nanos sterilise_start_ = 0;
+  void poll_sterilise(hal::Nanos now);
+  bool blade_ready(hal::Nanos now);  // sterilised; sends the Sterilise when it is not
 };
 
 }  // namespace ovicut::app

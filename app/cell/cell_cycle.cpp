@@ -84,12 +84,32 @@ void Cell::end_carcass(bool completed, hal::Nanos now) {
   obs_.on_carcass_end(result_, now);
 }
 
+void Cell::poll_sterilise(hal::Nanos now) {
+  if (!sterilising_) return;
+  if (now - sterilise_start_ >= static_cast<hal::Nanos>(cfg_.cutter.steriliser_dwell_s * 1e9) &&
+      motion_done(cut_link_) && in_.cut_parked) {
+    sterilising_ = false;
+    blade_clean_ = true;
+  }
+}
+
+bool Cell::blade_ready(hal::Nanos now) {
+  if (blade_clean_) return true;
+  if (!sterilising_ && !in_.cut_moving &&
+      cut_link_.sterilise(static_cast<int>(cfg_.cutter.steriliser_dwell_s * 1000.0))) {
+    sterilising_ = true;
+    sterilise_start_ = now;
+  }
+  return false;
+}
+
 void Cell::step_cycle(hal::Nanos now) {
   const auto n_scans = static_cast<int>(scans_.size());
   switch (phase_) {
     case Phase::None:
     case Phase::WaitCarcass: {
       if (opt_.carcass_limit != 0 && completed_ + aborted_ >= opt_.carcass_limit) {
+        if (sterilising_) break;  // the last blade's dwell ends first
         enter(State::Completing, now);
         break;
       }
@@ -208,6 +228,12 @@ void Cell::step_cycle(hal::Nanos now) {
       const bool run = phase_ == Phase::CutRun;
       const int path_id = 2 * cut_run_order_ + (run ? 1 : 0);
       if (!command_sent_) {
+        // Before a carcass's first cut the blade is sterilised since the last
+        // carcass's cuts (its dwell overlapped this carcass's arrival and scan).
+        if (!run && cuts_done_ == 0 && !blade_ready(now)) {
+          if (sterilising_) (void)check_command(cut_link_, now);  // a refused Sterilise is an alarm
+          break;
+        }
         // Download, wait for its acknowledgement, then run.
         if (cut_link_.download_state() != drivers::DownloadState::Sending &&
             !(cut_link_.download_state() == drivers::DownloadState::Acked && cut_link_.download_path_id() == path_id)) {
@@ -226,6 +252,7 @@ void Cell::step_cycle(hal::Nanos now) {
         if (!cut_link_.run_path(path_id)) break;
         command_sent_ = true;
         blade_in_ = blade_in_ || run;  // until the path's end or a retract
+        if (run) blade_clean_ = false;
         break;
       }
       if (!check_command(cut_link_, now)) break;
@@ -273,14 +300,19 @@ void Cell::step_cycle(hal::Nanos now) {
       if (motion_done(cut_link_) && in_.cut_parked) set_phase(Phase::Sterilise, now);
       break;
     case Phase::Sterilise:
+      // The dwell is not waited for here: once the robot has taken the
+      // command it dwells at the park (in its safe zone) while the clamps
+      // open and the next carcass arrives; poll_sterilise() sees it end and
+      // the next carcass's first transit waits for it (blade_ready()).
       if (!command_sent_) {
         if (!cut_link_.sterilise(static_cast<int>(cfg_.cutter.steriliser_dwell_s * 1000.0))) break;
         command_sent_ = true;
         break;
       }
       if (!check_command(cut_link_, now)) break;
-      if (motion_done(cut_link_) && in_.cut_parked &&
-          now - phase_start_ >= static_cast<hal::Nanos>(cfg_.cutter.steriliser_dwell_s * 1e9)) {
+      if (cut_link_.command_state() == drivers::CommandState::Accepted) {
+        sterilising_ = true;
+        sterilise_start_ = phase_start_;
         set_phase(Phase::Unclamp, now);
       }
       break;

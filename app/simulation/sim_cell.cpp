@@ -363,10 +363,10 @@ SimRunResult SimCell::run() {
         (void)s.cell->command(app::Command::Start);
         started = s.cell->state() != app::State::Idle;
       }
-    } else if (!stop_sent && s.report.results.size() >= s.opt.carcasses &&
+    } else if (!stop_sent && s.report.results.size() >= s.opt.carcasses && !s.cell->sterilising() &&
                (st == app::State::Suspended ||
                 (st == app::State::Execute && s.cell->phase() == app::Phase::WaitCarcass))) {
-      // Every carcass has left the cell: the operator stops the line.
+      // Every carcass has left the cell and the blade is sterilised: the operator stops the line.
       (void)s.cell->command(app::Command::Stop);
       stop_sent = true;
     } else if (st == app::State::Held || st == app::State::Aborted || st == app::State::Stopped ||

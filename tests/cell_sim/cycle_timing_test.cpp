@@ -60,9 +60,24 @@ TEST(CycleTiming, PhasesAddUpToTheCycleAndTheTimelineDrawsEveryLane) {
              k["spin_down_s"].get<double>();
     }
     EXPECT_NEAR(c["transits_s"].get<double>(), transits, 1e-9);
-    EXPECT_GE(c["sterilise_s"].get<double>(), cfg.cutter.steriliser_dwell_s - 1e-9);
     // Nothing unaccounted for: the phases tile the cycle.
     EXPECT_NEAR(sum, c["cycle_s"].get<double>(), 1e-6);
+  }
+  // The blade's dwell (the cutting robot's lane) lasts the configured time
+  // and overlaps the next carcass: it ends after that carcass's clamp began.
+  for (std::size_t i = 0; i < 2; ++i) {
+    double dwell = 0, dwell_end = 0;
+    for (const auto& s : timing.segments()) {
+      if (s.lane != simulation::Lane::CutRobot || s.carcass != r.carcasses[i].id ||
+          s.code != static_cast<std::uint8_t>(simulation::Activity::Sterilise))
+        continue;
+      dwell += s.t1 - s.t0;
+      dwell_end = std::max(dwell_end, s.t1);
+    }
+    EXPECT_GE(dwell, cfg.cutter.steriliser_dwell_s - period) << "carcass " << i;
+    if (i == 0) {
+      EXPECT_GT(dwell_end, cs[1]["start_s"].get<double>() + cs[1]["clamp_s"].get<double>());
+    }
   }
   const double span = cs[1]["end_s"].get<double>() - cs[0]["start_s"].get<double>();
   EXPECT_NEAR(j["carcasses_per_hour"].get<double>(), 3600.0 * 2 / span, 1e-9);
