@@ -59,9 +59,13 @@ bool harmless(const std::string& f, app::Phase p) {
   if (f == "scan_robot.command_refused") return after_scan;  // no scanning-robot command left
   if (f == "scan_robot.fault_reported" || f == "scan_robot.heartbeat_stops") return false;
   if (f == "cut_robot.command_refused") return p == P::Unclamp;  // the cutting robot is parked: no command left
-  if (f == "limit_switch_stuck") return p == P::Unclamp;         // the closed switch goes off anyway
-  if (f == "carcass_absent") return p == P::Unclamp;             // the carcass leaves as it should
-  if (f == "pressure_loss") return p == P::Unclamp;              // the clamp is opening anyway
+  // Sterilise lasts only until the robot takes the command: its dwell
+  // overlaps the unclamp (docs/cell.md), so a clamp fault injected there
+  // meets opening clamps, as in Unclamp.
+  const bool opening = p == P::Unclamp || p == P::Sterilise;
+  if (f == "limit_switch_stuck") return opening;  // the closed switch goes off anyway
+  if (f == "carcass_absent") return opening;      // the carcass leaves as it should
+  if (f == "pressure_loss") return opening;       // the clamp is opening anyway
   if (f == "both_switches_on") return false;
   return false;
 }
@@ -168,7 +172,8 @@ TEST_P(FaultMatrix, EndsDocumented) {
     }
   }
   // I7's causes count only while clamped (not while closing, not while opening).
-  const bool clamped = c.phase != app::Phase::Clamp && c.phase != app::Phase::Unclamp;
+  const bool clamped =
+      c.phase != app::Phase::Clamp && c.phase != app::Phase::Unclamp && c.phase != app::Phase::Sterilise;
   if (!rule.empty() && !harmless(c.fault, c.phase) && (rule != "I7" || clamped)) {
     bool seen = false;
     for (const auto& e : r.reactions) seen = seen || sim::to_string(e.rule) == rule;
