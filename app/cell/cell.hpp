@@ -115,6 +115,8 @@ class Cell final : public drivers::CommandGate {
 
   [[nodiscard]] State state() const { return state_; }
   [[nodiscard]] Phase phase() const { return phase_; }
+  // The phase's scan pose or cut id (as on_phase gave it; -1 for none).
+  [[nodiscard]] int phase_index() const { return phase_index_; }
   [[nodiscard]] std::uint32_t carcass_id() const { return carcass_id_; }
   [[nodiscard]] const AlarmList& alarms() const { return alarms_; }
   [[nodiscard]] const InterlockInputs& interlock_inputs() const { return in_; }
@@ -130,6 +132,8 @@ class Cell final : public drivers::CommandGate {
   [[nodiscard]] const drivers::ClampBank& clamps() const { return clamps_; }
   [[nodiscard]] const drivers::SafetyInputs& safety() const { return safety_; }
   [[nodiscard]] bool fresh_scan() const { return fresh_scan_; }
+  // A Sterilise dwell is running (it overlaps the next carcass).
+  [[nodiscard]] bool sterilising() const { return sterilising_; }
   // Both robots stopped and the cutter off, whatever the state (shutdown).
   void stop_robots_and_cutter() { stop_motion(); }
   // Ends the current carcass as aborted (simulator: nobody answers a Hold).
@@ -179,6 +183,7 @@ class Cell final : public drivers::CommandGate {
   State state_ = State::Stopped;
   Phase phase_ = Phase::None;
   hal::Nanos now_ = 0, phase_start_ = 0, state_start_ = 0, carcass_start_ = 0;
+  int phase_index_ = -1;
   drivers::VtInputs vt_in_{};
   InterlockInputs in_{};
   AlarmList alarms_;
@@ -213,6 +218,14 @@ class Cell final : public drivers::CommandGate {
   bool mutant_acted_ = false, mutant_outputs_ = false;  // InterlockMutator
   bool blade_in_ = false;                               // a cut path was started and has not reached its retract
   bool retract_sent_ = false;
+  // The blade's sterilisation overlaps the next carcass (docs/cell.md,
+  // "Throughput"): the dwell runs at the park while the clamps open, the next
+  // carcass hangs, is clamped and scanned; the next cut waits for it.
+  bool sterilising_ = false;  // a Sterilise dwell is running
+  bool blade_clean_ = true;   // sterilised since the last cut (assumed at start)
+  hal::Nanos sterilise_start_ = 0;
+  void poll_sterilise(hal::Nanos now);
+  bool blade_ready(hal::Nanos now);  // sterilised; sends the Sterilise when it is not
 };
 
 }  // namespace ovicut::app

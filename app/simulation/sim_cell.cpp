@@ -322,6 +322,8 @@ app::Journal* SimCell::journal() { return p_->journal.get(); }
 mqtt::MqttSession* SimCell::mqtt() { return p_->mqtt.get(); }
 hal::Nanos SimCell::now() const { return p_->clock.now(); }
 app::Phase SimCell::phase() const { return p_->cell->phase(); }
+const sim::RobotSimulator& SimCell::scan_robot() const { return *p_->scan_robot; }
+const sim::RobotSimulator& SimCell::cut_robot() const { return *p_->cut_robot; }
 void SimCell::inject(const std::string& fault) { p_->apply_fault(fault); }
 
 SimRunResult SimCell::run() {
@@ -386,10 +388,10 @@ SimRunResult SimCell::run() {
         (void)s.cell->command(app::Command::Start);
         started = s.cell->state() != app::State::Idle;
       }
-    } else if (!stop_sent && s.report.results.size() >= s.opt.carcasses &&
+    } else if (!stop_sent && s.report.results.size() >= s.opt.carcasses && !s.cell->sterilising() &&
                (st == app::State::Suspended ||
                 (st == app::State::Execute && s.cell->phase() == app::Phase::WaitCarcass))) {
-      // Every carcass has left the cell: the operator stops the line.
+      // Every carcass has left the cell and the blade is sterilised: the operator stops the line.
       (void)s.cell->command(app::Command::Stop);
       stop_sent = true;
     } else if (st == app::State::Held || st == app::State::Aborted || st == app::State::Stopped ||

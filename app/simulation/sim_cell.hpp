@@ -27,6 +27,9 @@
 namespace ovicut::mqtt {
 class MqttSession;
 }
+namespace ovicut::sim {
+class RobotSimulator;
+}
 
 namespace ovicut::simulation {
 
@@ -112,6 +115,9 @@ class SimCell {
   mqtt::MqttSession* mqtt();  // null when [mqtt] is off or there is no journal
   [[nodiscard]] hal::Nanos now() const;
   [[nodiscard]] app::Phase phase() const;
+  // The plant's robots, as the plant monitor sees them (the cycle timeline).
+  [[nodiscard]] const sim::RobotSimulator& scan_robot() const;
+  [[nodiscard]] const sim::RobotSimulator& cut_robot() const;
   void inject(const std::string& fault);
   bool measure_steps = false;
 
