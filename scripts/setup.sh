@@ -7,14 +7,18 @@ what=${1:-build}
 
 build_pkgs=(build-essential cmake ninja-build pkg-config git ccache
   libeigen3-dev libnanoflann-dev libmodbus-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libcivetweb-dev)
+  libgtest-dev libgmock-dev libbenchmark-dev libcivetweb-dev libaravis-dev
+  libusb-1.0-0-dev zlib1g-dev)
+# libusb-1.0-0-dev and zlib1g-dev: aravis-0.8.pc lists them in Requires.private,
+# which pkg-config checks, but libaravis-dev does not depend on them.
 # mbpoll: a standard Modbus client against the valve-terminal simulator;
 # qemu/busybox/cpio: the kernel CAN tests in a Debian kernel under qemu;
 # clang-format: the format check (tests/format); clang-14 + libfuzzer-14-dev:
 # the libFuzzer targets (tests/fuzz, scripts/test-fuzz.sh);
-# chromium/chromium-driver/python3-selenium: the HMI's browser test (tests/hmi).
+# chromium/chromium-driver/python3-selenium: the HMI's browser test (tests/hmi);
+# aravis-tools-cli/aravis-tools: arv-tool reading the GenICam camera simulator (tests/genicam_camera).
 test_pkgs=(mbpoll qemu-system-x86 busybox-static cpio kmod xz-utils zstd clang-format clang-14 libfuzzer-14-dev
-  chromium chromium-driver python3-selenium)
+  chromium chromium-driver python3-selenium aravis-tools-cli aravis-tools)
 # The plan benchmark (scripts/bench-plan.sh): PCL side by side, process
 # start with hyperfine, peak RSS with /usr/bin/time. Never needed to build.
 bench_pkgs=(libpcl-dev hyperfine time)
