@@ -6,6 +6,9 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)   # ships only a .pc file
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+# Aravis: GenICam / GigE Vision (the GenICam scanner, its camera simulator).
+# An imported target: its GLib headers are SYSTEM includes, out of -Werror.
+pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 # civetweb: the HMI's HTTP server (docs/decisions.md). Found by hand: Debian

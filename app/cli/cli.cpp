@@ -99,6 +99,14 @@ int run(int argc, char** argv) {
   c_vt->add_option("--port", vt.port, "TCP port on 127.0.0.1")->required()->check(CLI::Range(0, 65535));
   c_vt->add_option("--fault", vt.fault, "inject a fault")->type_name("NAME");
 
+  SimCameraOptions cam;
+  CLI::App* c_cam =
+      add_command(app, "sim-camera", "the GigE Vision 3D camera simulator alone (Aravis, loopback)", config_path);
+  c_cam->add_option("--address", cam.address, "a local interface's IPv4 address (127.0.0.1)")->required();
+  c_cam->add_option("--serial", cam.serial, "the camera's serial number")->required();
+  c_cam->add_option("--pixel-format", cam.pixel_format, "Coord3D_ABC32f or Coord3D_C16 until a client sets it");
+  c_cam->add_option("--pose", cam.pose, "render from this scan pose (1-based)");
+
   CtlOptions ctl;
   CLI::App* c_ctl = add_command(app, "ctl", "send a command to the running controller", config_path);
   c_ctl
@@ -130,6 +138,7 @@ int run(int argc, char** argv) {
     if (c_sim->parsed()) return run_sim(load_config(config_path, false, "sim"), sim);
     if (c_run->parsed()) return run_run(load_config(config_path, true, "run"), run_opts);
     if (c_vt->parsed()) return run_sim_valve_terminal(load_config(config_path, false, "sim-valve-terminal"), vt);
+    if (c_cam->parsed()) return run_sim_camera(load_config(config_path, false, "sim-camera"), cam);
     if (c_ctl->parsed()) {
       bool known = false;
       for (const auto& k : kCtlCommands) {

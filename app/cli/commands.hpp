@@ -54,6 +54,14 @@ struct SimValveTerminalOptions {
 };
 int run_sim_valve_terminal(const config::CellConfig& cfg, const SimValveTerminalOptions& o);
 
+struct SimCameraOptions {
+  std::string address = "127.0.0.1";  // a local interface's address
+  std::string serial = "OVC3D01";
+  std::string pixel_format = "Coord3D_ABC32f";
+  int pose = 1;  // the scan pose it renders from (1-based)
+};
+int run_sim_camera(const config::CellConfig& cfg, const SimCameraOptions& o);
+
 struct CtlOptions {
   std::string command;  // Reset, Start, Stop, Hold, Unhold, Suspend, Unsuspend, Abort, Clear
 };
