@@ -8,15 +8,24 @@ namespace ovicut::drivers {
 
 const char* to_string(GenicamError e) {
   switch (e) {
-    case GenicamError::None: return "none";
-    case GenicamError::Timeout: return "frame timeout";
-    case GenicamError::Incomplete: return "incomplete frame";
-    case GenicamError::Lost: return "camera lost";
-    case GenicamError::NotFound: return "camera not found";
-    case GenicamError::OpenFailed: return "camera cannot be opened";
-    case GenicamError::Frame: return "frame refused";
-    case GenicamError::Capacity: return "capacity";
-    case GenicamError::Unsupported: return "target measurement not supported";
+    case GenicamError::None:
+      return "none";
+    case GenicamError::Timeout:
+      return "frame timeout";
+    case GenicamError::Incomplete:
+      return "incomplete frame";
+    case GenicamError::Lost:
+      return "camera lost";
+    case GenicamError::NotFound:
+      return "camera not found";
+    case GenicamError::OpenFailed:
+      return "camera cannot be opened";
+    case GenicamError::Frame:
+      return "frame refused";
+    case GenicamError::Capacity:
+      return "capacity";
+    case GenicamError::Unsupported:
+      return "target measurement not supported";
   }
   return "?";
 }
@@ -24,11 +33,16 @@ const char* to_string(GenicamError e) {
 namespace {
 GenicamError from_fault(hal::CameraFault f) {
   switch (f) {
-    case hal::CameraFault::NotFound: return GenicamError::NotFound;
-    case hal::CameraFault::OpenFailed: return GenicamError::OpenFailed;
-    case hal::CameraFault::Incomplete: return GenicamError::Incomplete;
-    case hal::CameraFault::Lost: return GenicamError::Lost;
-    case hal::CameraFault::None: break;
+    case hal::CameraFault::NotFound:
+      return GenicamError::NotFound;
+    case hal::CameraFault::OpenFailed:
+      return GenicamError::OpenFailed;
+    case hal::CameraFault::Incomplete:
+      return GenicamError::Incomplete;
+    case hal::CameraFault::Lost:
+      return GenicamError::Lost;
+    case hal::CameraFault::None:
+      break;
   }
   return GenicamError::None;
 }
@@ -116,16 +130,16 @@ void GenicamScanner::step(hal::Nanos now) {
   if (job && target_job_) {
     finish(GenicamError::Unsupported, "a GenICam 3D camera does not measure the calibration target");
   } else if (phase_ != Phase::Closed && camera_.lost()) {
-    close_and_back_off(now);
     if (job) finish(GenicamError::Lost, "control channel lost (no heartbeat answer)");
+    close_and_back_off(now);
   } else if (phase_ == Phase::Closed) {
     try_open(now);
     if (job && phase_ == Phase::Closed && now >= deadline_) finish(open_error_, camera_.detail());
   } else if (phase_ == Phase::Open && job) {
     const auto f = camera_.trigger();
     if (f != hal::CameraFault::None) {
-      close_and_back_off(now);
       finish(from_fault(f), camera_.detail());
+      close_and_back_off(now);
     } else {
       phase_ = Phase::Armed;
     }
@@ -151,8 +165,8 @@ void GenicamScanner::step_armed(hal::Nanos now) {
   const auto f = camera_.wait_frame(opt_.wait_slice, v, got);
   if (f != hal::CameraFault::None) {
     phase_ = Phase::Open;
-    if (f == hal::CameraFault::Lost) close_and_back_off(now);
     finish(from_fault(f), camera_.detail());
+    if (f == hal::CameraFault::Lost) close_and_back_off(now);
     return;
   }
   if (got) {
@@ -168,8 +182,9 @@ void GenicamScanner::step_armed(hal::Nanos now) {
     return;
   }
   if (clock_.now() >= deadline_) {
-    close_and_back_off(now);
+    // The scan fails first: closing a camera that vanished waits on GVCP's retries.
     finish(GenicamError::Timeout, "no frame within the trigger timeout; camera closed, reconnecting");
+    close_and_back_off(now);
   }
 }
 

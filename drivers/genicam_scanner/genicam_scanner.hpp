@@ -48,8 +48,17 @@ struct GenicamScannerOptions {
   hal::Nanos period = hal::ms_to_ns(2);      // start_thread(): one step per period at most
 };
 
-enum class GenicamError : std::uint8_t { None, Timeout, Incomplete, Lost, NotFound, OpenFailed, Frame, Capacity,
-                                         Unsupported };
+enum class GenicamError : std::uint8_t {
+  None,
+  Timeout,
+  Incomplete,
+  Lost,
+  NotFound,
+  OpenFailed,
+  Frame,
+  Capacity,
+  Unsupported
+};
 const char* to_string(GenicamError e);
 
 // What the status shows of the camera (any thread).

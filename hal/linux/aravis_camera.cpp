@@ -47,8 +47,8 @@ Expected<scan3d::Scan3dParams, CameraFault> AravisCamera::open() {
       if (s != nullptr) seen += std::string(seen.empty() ? "" : ", ") + s;
     }
     if (id.empty())
-      return unexpected(
-          fail(CameraFault::NotFound, "no GigE Vision camera " + who + " (found: " + (seen.empty() ? "none" : seen) + ")"));
+      return unexpected(fail(CameraFault::NotFound,
+                             "no GigE Vision camera " + who + " (found: " + (seen.empty() ? "none" : seen) + ")"));
   }
   GError* e = nullptr;
   ArvCamera* c = arv_camera_new(id.c_str(), &e);
@@ -79,8 +79,8 @@ Expected<scan3d::Scan3dParams, CameraFault> AravisCamera::open() {
     const char* unit = arv_camera_get_string(c, "Scan3dDistanceUnit", &e);
     if (e) return refuse("Scan3dDistanceUnit");
     if (unit == nullptr || std::strcmp(unit, "Millimeter") != 0) {
-      const std::string msg = "camera " + who + ": Scan3dDistanceUnit is " + (unit ? unit : "?") +
-                              " (expected Millimeter)";
+      const std::string msg =
+          "camera " + who + ": Scan3dDistanceUnit is " + (unit ? unit : "?") + " (expected Millimeter)";
       close();
       return unexpected(fail(CameraFault::OpenFailed, msg));
     }

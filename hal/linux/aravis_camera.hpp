@@ -35,8 +35,8 @@
 namespace ovicut::hal {
 
 struct AravisCameraOptions {
-  std::string serial;   // DeviceSerialNumber; or
-  std::string address;  // IPv4 address (one of the two, serial first)
+  std::string serial;        // DeviceSerialNumber; or
+  std::string address;       // IPv4 address (one of the two, serial first)
   std::string pixel_format;  // "Coord3D_ABC32f", "Coord3D_C16", or empty: as the camera is
   double exposure_us = 0;    // 0: as the camera is
   int buffers = 3;
