@@ -104,13 +104,19 @@ struct ScanConfig {
 // How ovicut reaches the scanner: the scanner link to the bridge on the
 // scanner PC (docs/scanner-link.md), or none (every scan fails; `ovicut sim`
 // uses its simulated scanner whatever this says).
-enum class ScannerTransport { None, Tcp };
+// Or a GenICam 3D camera over GigE Vision (transport = "genicam",
+// docs/scanner-link.md "GenICam cameras"): address is then the camera's IPv4
+// address, or "" with serial set.
+enum class ScannerTransport { None, Tcp, Genicam };
 
 struct ScannerConfig {
   ScannerTransport transport = ScannerTransport::None;
   std::string address = "127.0.0.1:47300";  // HOST:PORT of the bridge
   std::string host = "127.0.0.1";           // address split by the loader
   int port = 47300;
+  std::string serial;                // genicam: DeviceSerialNumber (or "" and address)
+  double exposure_us = 0;            // genicam: ExposureTime; 0: as the camera is
+  std::string pixel_format;          // genicam: "Coord3D_ABC32f", "Coord3D_C16", or "" (as the camera is)
   double working_distance_mm = 640;  // best focus (the paper)
   double range_min_mm = 400, range_max_mm = 900;
   double fov_h_deg = 60, fov_v_deg = 45;

@@ -27,19 +27,62 @@ void load_scan(Section s, ScanConfig& sc, std::size_t max_scans) {
   s.finish();
 }
 
-void load_scanner(Section s, ScannerConfig& c) {
-  c.transport = s.choice("transport", {"none", "tcp"}) == 1 ? ScannerTransport::Tcp : ScannerTransport::None;
-  c.address = s.string("address");
-  const auto colon = c.address.rfind(':');
-  const std::string port = colon == std::string::npos ? "" : c.address.substr(colon + 1);
-  if (colon == std::string::npos || colon == 0 || port.empty() || port.size() > 5 ||
-      port.find_first_not_of("0123456789") != std::string::npos || std::stoi(port) < 1 || std::stoi(port) > 65535) {
-    s.fail("address",
-           "\"" + c.address + "\" is not HOST:PORT with a port 1..65535 (expected e.g. \"192.168.10.20:47300\")");
+namespace {
+bool dotted_ipv4(const std::string& a) {
+  int parts = 0;
+  std::size_t i = 0;
+  while (i <= a.size()) {
+    const std::size_t dot = std::min(a.find('.', i), a.size());
+    const std::string p = a.substr(i, dot - i);
+    if (p.empty() || p.size() > 3 || p.find_first_not_of("0123456789") != std::string::npos || std::stoi(p) > 255)
+      return false;
+    ++parts;
+    i = dot + 1;
   }
-  c.host = c.address.substr(0, colon);
-  if (c.host.size() > 2 && c.host.front() == '[' && c.host.back() == ']') c.host = c.host.substr(1, c.host.size() - 2);
-  c.port = std::stoi(port);
+  return parts == 4;
+}
+
+// [scanner] for transport = "genicam": the camera by serial or by address.
+void load_genicam_scanner(Section& s, ScannerConfig& c) {
+  c.serial = s.optional_string("serial");
+  if (!s.has("serial")) s.fail("serial", "is missing (expected the camera's serial number, or \"\" with address)");
+  if (c.serial.empty() == c.address.empty()) {
+    s.fail("serial", c.serial.empty() ? "and address are both empty (expected one of them)"
+                                      : "and address are both set (expected one of them, the other \"\")");
+  }
+  if (!c.address.empty() && !dotted_ipv4(c.address))
+    s.fail("address", "\"" + c.address + "\" is not an IPv4 address (expected e.g. \"192.168.20.10\")");
+  c.host = c.address;
+  c.port = 3956;  // GVCP
+  c.exposure_us = s.real("exposure_us", 0, 1e6);
+  const auto pf = s.choice("pixel_format", {"camera", "Coord3D_ABC32f", "Coord3D_C16"});
+  c.pixel_format = pf == 0 ? "" : pf == 1 ? "Coord3D_ABC32f" : "Coord3D_C16";
+}
+}  // namespace
+
+void load_scanner(Section s, ScannerConfig& c) {
+  const auto transport = s.choice("transport", {"none", "tcp", "genicam"});
+  c.transport = transport == 1   ? ScannerTransport::Tcp
+                : transport == 2 ? ScannerTransport::Genicam
+                                 : ScannerTransport::None;
+  if (c.transport == ScannerTransport::Genicam) {
+    if (!s.has("address")) s.fail("address", "is missing (expected the camera's IPv4 address, or \"\" with serial)");
+    c.address = s.optional_string("address");
+    load_genicam_scanner(s, c);
+  } else {
+    c.address = s.string("address");
+    const auto colon = c.address.rfind(':');
+    const std::string port = colon == std::string::npos ? "" : c.address.substr(colon + 1);
+    if (colon == std::string::npos || colon == 0 || port.empty() || port.size() > 5 ||
+        port.find_first_not_of("0123456789") != std::string::npos || std::stoi(port) < 1 || std::stoi(port) > 65535) {
+      s.fail("address",
+             "\"" + c.address + "\" is not HOST:PORT with a port 1..65535 (expected e.g. \"192.168.10.20:47300\")");
+    }
+    c.host = c.address.substr(0, colon);
+    if (c.host.size() > 2 && c.host.front() == '[' && c.host.back() == ']')
+      c.host = c.host.substr(1, c.host.size() - 2);
+    c.port = std::stoi(port);
+  }
   c.working_distance_mm = s.real("working_distance_mm", 50, 5000);
   c.range_min_mm = s.real("range_min_mm", 10, 5000);
   c.range_max_mm = s.real("range_max_mm", 10, 10000);

@@ -26,6 +26,7 @@
 #include "app/runtime/unavailable_scanner.hpp"
 #include "app/status/status_file_writer.hpp"
 #include "app/status/status_publisher.hpp"
+#include "drivers/genicam_scanner/genicam_scanner_options.hpp"
 #include "drivers/scanner_link/scanner_link_options.hpp"
 #include "hal/linux/libmodbus_master.hpp"
 #include "hal/linux/socketcan_bus.hpp"
@@ -102,6 +103,8 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
   std::unique_ptr<hal::Scanner> scanner = std::make_unique<UnavailableScanner>();
   if (cfg.scanner.transport == config::ScannerTransport::Tcp)
     scanner = std::make_unique<hal::TcpScanner>(drivers::tcp_scanner_options(cfg.scanner));
+  if (cfg.scanner.transport == config::ScannerTransport::Genicam)  // a GigE Vision 3D camera
+    scanner = drivers::make_genicam_scanner(cfg.scanner, clock);
   // Each carcass's plan (JSON, SVG, RAPID) is kept in the output folder.
   std::filesystem::create_directories(cfg.paths.output_dir);
   PlanWorker planner(cfg, Y, cfg.paths.output_dir);

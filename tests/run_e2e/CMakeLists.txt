@@ -2,3 +2,14 @@
 ovicut_test(run_e2e_test SOURCES run_e2e_test.cpp run_plant.cpp LINKS ovicut_app_sim LABELS sim)
 target_compile_definitions(run_e2e_test PRIVATE OVICUT_BINARY="$<TARGET_FILE:ovicut>")
 add_dependencies(run_e2e_test ovicut)
+# The same with transport = "genicam" against the GigE Vision camera simulator
+# on 127.0.0.1 (GVCP port 3956: the lock gvcp_127_0_0_1, tests/genicam_scanner).
+add_executable(run_e2e_genicam_test run_e2e_genicam_test.cpp run_plant.cpp)
+target_link_libraries(run_e2e_genicam_test PRIVATE ovicut_app_sim GTest::gtest GTest::gtest_main ovicut_warnings
+  ovicut_sanitize)
+target_include_directories(run_e2e_genicam_test PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(run_e2e_genicam_test PRIVATE OVICUT_BINARY="$<TARGET_FILE:ovicut>"
+  OVICUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(run_e2e_genicam_test ovicut)
+gtest_discover_tests(run_e2e_genicam_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS sim RESOURCE_LOCK gvcp_127_0_0_1 TIMEOUT 300)

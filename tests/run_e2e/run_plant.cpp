@@ -50,9 +50,22 @@ void RunPlant::start() {
   thread_ = std::thread([this] { run(); });
 }
 
+void RunPlant::start_camera(const std::string& serial) {
+  auto o = sim::camera_options_for(cfg_.scanner, cfg_.sim);
+  o.serial = serial;
+  // The camera learns the scanner's pose as the bridge does: render() reads
+  // the scanning robot simulator's true flange when the frame is sent.
+  camera_ = std::make_unique<sim::GenicamCameraSim>(o, [this](std::uint64_t, std::vector<cloud::Point>& out) {
+    render(out);
+  });
+  std::string err;
+  if (!camera_->start(&err)) throw std::runtime_error("plant: " + err);
+}
+
 void RunPlant::stop() {
   quit_.store(true);
   if (thread_.joinable()) thread_.join();
+  if (camera_) camera_->stop();
   bridge_.stop();
   vt_->stop();
   scan_bus_.close();

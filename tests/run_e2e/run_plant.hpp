@@ -21,6 +21,7 @@
 #include "hal/clock.hpp"
 #include "hal/linux/udp_can_bus.hpp"
 #include "sim/carcass/carcass_model.hpp"
+#include "sim/genicam_camera/genicam_camera_sim.hpp"
 #include "sim/plant_monitor/plant_monitor.hpp"
 #include "sim/robot/robot_simulator.hpp"
 #include "sim/scanner/scanner_model.hpp"
@@ -56,6 +57,10 @@ class RunPlant {
   [[nodiscard]] std::uint16_t scan_link_port() const { return scan_bus_.local_port(); }
   [[nodiscard]] std::uint16_t cut_link_port() const { return cut_bus_.local_port(); }
   [[nodiscard]] std::uint16_t scanner_port() const { return bridge_.port(); }
+  // A GigE Vision 3D camera on 127.0.0.1 beside the bridge, rendering the
+  // same way (sim/genicam_camera); throws std::runtime_error when it cannot run.
+  void start_camera(const std::string& serial);
+  [[nodiscard]] std::uint64_t camera_frames() const { return camera_ ? camera_->frames() : 0; }
 
   [[nodiscard]] PlantSnapshot snapshot();
 
@@ -70,6 +75,7 @@ class RunPlant {
   hal::UdpCanBus scan_bus_{clock_}, cut_bus_{clock_};
   std::unique_ptr<sim::RobotSimulator> scan_robot_, cut_robot_;
   sim::ScannerBridgeServer bridge_;
+  std::unique_ptr<sim::GenicamCameraSim> camera_;
   sim::ScannerModel scanner_;
   sim::CarcassModel carcass_;
   sim::PlantMonitor monitor_;
