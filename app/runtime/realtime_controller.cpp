@@ -103,8 +103,12 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
   std::unique_ptr<hal::Scanner> scanner = std::make_unique<UnavailableScanner>();
   if (cfg.scanner.transport == config::ScannerTransport::Tcp)
     scanner = std::make_unique<hal::TcpScanner>(drivers::tcp_scanner_options(cfg.scanner));
-  if (cfg.scanner.transport == config::ScannerTransport::Genicam)  // a GigE Vision 3D camera
-    scanner = drivers::make_genicam_scanner(cfg.scanner, clock);
+  drivers::AravisGenicamScanner* genicam = nullptr;  // a GigE Vision 3D camera (its counters in the status)
+  if (cfg.scanner.transport == config::ScannerTransport::Genicam) {
+    auto g = std::make_unique<drivers::AravisGenicamScanner>(cfg.scanner, clock);
+    genicam = g.get();
+    scanner = std::move(g);
+  }
   // Each carcass's plan (JSON, SVG, RAPID) is kept in the output folder.
   std::filesystem::create_directories(cfg.paths.output_dir);
   PlanWorker planner(cfg, Y, cfg.paths.output_dir);
@@ -161,6 +165,12 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
     if (++sum.periods % 50 == 0) {  // the status file a few times a second
       fill_status(cell, "production", hal::ns_to_s(now - t0), snap);
       snap.cycle_overruns = sum.overruns;
+      if (genicam) {
+        const auto g = genicam->status().camera;
+        snap.scanner_resent_packets = g.resent_packets;
+        snap.scanner_missing_packets = g.missing_packets;
+        snap.scanner_reconnects = g.opens > 1 ? g.opens - 1 : 0;
+      }
       status.publish(snap);
     }
     next += period;

@@ -63,6 +63,11 @@ Expected<StatusFile, StatusReadError> parse_status_json(const std::string& body,
     s.cuts_done = num<std::uint64_t>(c, "cuts_done");
     s.alarms_raised = num<std::uint64_t>(c, "alarms_raised");
     s.cycle_overruns = num<std::uint64_t>(c, "cycle_overruns");
+    if (c.contains("scanner_resent_packets")) {  // since issue 17
+      s.scanner_resent_packets = num<std::uint64_t>(c, "scanner_resent_packets");
+      s.scanner_missing_packets = num<std::uint64_t>(c, "scanner_missing_packets");
+      s.scanner_reconnects = num<std::uint64_t>(c, "scanner_reconnects");
+    }
     s.last_cycle_time_s = num<double>(j, "last_cycle_time_s");
     s.uptime_s = num<double>(j, "uptime_s");
     const json& cu = need(j, "compute_us");

@@ -92,6 +92,15 @@ std::size_t format_status_json(const StatusSnapshot& s, const StatusMeta& m, cha
   o.put(',');
   o.key("cycle_overruns");
   o.num(s.cycle_overruns);
+  o.put(',');
+  o.key("scanner_resent_packets");
+  o.num(s.scanner_resent_packets);
+  o.put(',');
+  o.key("scanner_missing_packets");
+  o.num(s.scanner_missing_packets);
+  o.put(',');
+  o.key("scanner_reconnects");
+  o.num(s.scanner_reconnects);
   o.put("},");
   o.key("last_cycle_time_s");
   o.real(s.last_cycle_time_s);

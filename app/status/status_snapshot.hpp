@@ -27,7 +27,12 @@ struct StatusSnapshot {
   std::uint64_t cuts_done = 0;
   std::uint64_t alarms_raised = 0;
   std::uint64_t cycle_overruns = 0;  // control-cycle periods missed
-  double last_cycle_time_s = 0;      // the last finished carcass cycle
+  // The GenICam scanner's link (0 with the other transports): GVSP packets
+  // received after a resend request, packets never received, reconnections.
+  std::uint64_t scanner_resent_packets = 0;
+  std::uint64_t scanner_missing_packets = 0;
+  std::uint64_t scanner_reconnects = 0;
+  double last_cycle_time_s = 0;  // the last finished carcass cycle
   double uptime_s = 0;
   double compute_p99_us = 0;  // control-cycle compute time
   double compute_max_us = 0;

@@ -15,7 +15,25 @@ GenicamScannerOptions genicam_scanner_options(const config::ScannerConfig& cfg);
 
 // The cell's scanner for transport = "genicam": an AravisCamera and its
 // GenicamScanner, configured and stepping on their own thread (`ovicut run`).
-// Throws std::runtime_error at start-up when the options are refused.
-std::unique_ptr<hal::Scanner> make_genicam_scanner(const config::ScannerConfig& cfg, const hal::Clock& clock);
+// The constructor throws std::runtime_error at start-up when the options are
+// refused; status() is the driver's (atomics, any thread, no allocation).
+class AravisGenicamScanner final : public hal::Scanner {
+ public:
+  AravisGenicamScanner(const config::ScannerConfig& cfg, const hal::Clock& clock);
+  ~AravisGenicamScanner() override;
+  AravisGenicamScanner(const AravisGenicamScanner&) = delete;
+  AravisGenicamScanner& operator=(const AravisGenicamScanner&) = delete;
+
+  bool trigger(cloud::PointCloud& out) override { return scanner_.trigger(out); }
+  bool trigger_target() override { return scanner_.trigger_target(); }
+  hal::ScanState poll() override { return scanner_.poll(); }
+  [[nodiscard]] Pose target() const override { return scanner_.target(); }
+  void acknowledge() override { scanner_.acknowledge(); }
+  [[nodiscard]] GenicamStatus status() const { return scanner_.status(); }
+
+ private:
+  hal::AravisCamera camera_;
+  GenicamScanner scanner_;
+};
 
 }  // namespace ovicut::drivers

@@ -19,7 +19,8 @@ TEST(GenicamAllocation, NoneOnTheCallingThread) {
   sim::GenicamCameraOptions co;
   co.serial = "OVCALLOC";
   sim::GenicamCameraSim camera(co, [](std::uint64_t, std::vector<cloud::Point>& out) {
-    for (int i = 0; i < 500; ++i) out.emplace_back(0.01f * static_cast<float>(i % 50), 0.01f * static_cast<float>(i / 50), 700.f);
+    for (int i = 0; i < 500; ++i)
+      out.emplace_back(0.01f * static_cast<float>(i % 50), 0.01f * static_cast<float>(i / 50), 700.f);
   });
   std::string err;
   ASSERT_TRUE(camera.start(&err)) << err;

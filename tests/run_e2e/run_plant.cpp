@@ -55,9 +55,8 @@ void RunPlant::start_camera(const std::string& serial) {
   o.serial = serial;
   // The camera learns the scanner's pose as the bridge does: render() reads
   // the scanning robot simulator's true flange when the frame is sent.
-  camera_ = std::make_unique<sim::GenicamCameraSim>(o, [this](std::uint64_t, std::vector<cloud::Point>& out) {
-    render(out);
-  });
+  camera_ = std::make_unique<sim::GenicamCameraSim>(
+      o, [this](std::uint64_t, std::vector<cloud::Point>& out) { render(out); });
   std::string err;
   if (!camera_->start(&err)) throw std::runtime_error("plant: " + err);
 }
