@@ -23,3 +23,4 @@ target_include_directories(genicam_alloc_test PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(genicam_alloc_test DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS sim RESOURCE_LOCK gvcp_127_0_0_1 TIMEOUT 60)
 ovicut_test(genicam_status_test SOURCES genicam_status_test.cpp LINKS ovicut_app LABELS unit)
+ovicut_test(genicam_scanner_test SOURCES genicam_scanner_test.cpp LINKS ovicut_drivers LABELS unit)
