@@ -142,6 +142,7 @@ void GenicamScanner::step(hal::Nanos now) {
       close_and_back_off(now);
     } else {
       phase_ = Phase::Armed;
+      deadline_ = now + opt_.frame_timeout;  // the frame's own timeout, from the software trigger
     }
   } else if (phase_ == Phase::Armed) {
     step_armed(now);

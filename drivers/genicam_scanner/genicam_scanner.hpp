@@ -14,6 +14,8 @@
 // Armed (triggered, waiting for the frame until the job's deadline).
 // - A trigger while Closed waits for the connection within `frame_timeout`
 //   of the moment step() first saw it; then Failed (the camera's reason).
+//   Once the software trigger is sent, the frame has `frame_timeout` of its
+//   own (an open that took most of the first wait does not eat it).
 // - Armed: a complete frame is converted (algo/scan3d) into the caller's
 //   cloud: Ready; a frame refused by the conversion: Failed (Frame); more
 //   points than the cloud holds: Failed (Capacity); missing packets: Failed

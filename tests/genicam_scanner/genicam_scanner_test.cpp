@@ -29,8 +29,12 @@ class ScriptedCamera final : public hal::Camera3d {
     const float pts[12] = {1, 2, 700, 3, 4, 700, 0, 0, 0, 5, 6, 700};  // one invalid (C = 0)
     std::memcpy(frame.data(), pts, sizeof pts);
   }
+  hal::ManualClock* clock = nullptr;  // open() takes open_ms of it
+  int open_ms = 0;
+
   Expected<scan3d::Scan3dParams, hal::CameraFault> open() override {
     ++opens;
+    if (clock != nullptr) clock->advance(hal::ms_to_ns(open_ms));
     if (!open_ok) {
       std::strcpy(detail_, "no camera with serial X (found: none)");
       return unexpected(open_fault);
@@ -148,6 +152,21 @@ TEST(GenicamScanner, FrameTimeoutAtTheDeadlineThenReopens) {
   m.cam.frame_on_trigger = true;
   ASSERT_TRUE(m.s->trigger(m.cloud));
   EXPECT_EQ(m.finish(), hal::ScanState::Ready);
+}
+
+TEST(GenicamScanner, ASlowOpenDoesNotEatTheFramesTimeout) {
+  Machine m;
+  m.cam.clock = &m.clock;
+  m.cam.open_ms = 900;  // discovery by serial on a busy network
+  m.cam.frame_on_trigger = false;
+  ASSERT_TRUE(m.s->trigger(m.cloud));  // before the camera is open
+  m.run_ms(1);
+  EXPECT_TRUE(m.s->connected());
+  m.run_ms(990);  // 1.9 s after the trigger, 0.99 s after the software trigger
+  EXPECT_EQ(m.s->poll(), hal::ScanState::Busy);
+  m.run_ms(20);
+  ASSERT_EQ(m.s->poll(), hal::ScanState::Failed);
+  EXPECT_EQ(m.s->last_error(), drivers::GenicamError::Timeout);
 }
 
 TEST(GenicamScanner, IncompleteFrameFailsAndKeepsTheCamera) {
