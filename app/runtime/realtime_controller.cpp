@@ -27,6 +27,7 @@
 #include "app/mqtt/mqtt_session.hpp"
 #include "app/status/status_file_writer.hpp"
 #include "app/status/status_publisher.hpp"
+#include "drivers/genicam_scanner/genicam_scanner_options.hpp"
 #include "drivers/scanner_link/scanner_link.hpp"
 #include "hal/linux/libmodbus_master.hpp"
 #include "hal/linux/socketcan_bus.hpp"
@@ -108,6 +109,13 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
     if (auto r = link->configure(); !r) throw StartupError("ovicut run: " + std::string(r.error().message()));
     scanner = std::move(link);
   }
+  drivers::AravisGenicamScanner* genicam = nullptr;  // a GigE Vision 3D camera (its counters in the status)
+  if (cfg.scanner.transport == config::ScannerTransport::Genicam) {
+    auto g = std::make_unique<drivers::AravisGenicamScanner>(cfg.scanner, clock);
+    if (auto r = g->configure(); !r) throw StartupError("ovicut run: " + std::string(r.error().message()));
+    genicam = g.get();
+    scanner = std::move(g);
+  }
   // Each carcass's plan (JSON, SVG, RAPID) is kept in the output folder.
   std::filesystem::create_directories(cfg.paths.output_dir);
   PlanWorker planner(cfg, Y, cfg.paths.output_dir);
@@ -178,6 +186,12 @@ ControllerSummary run_realtime_controller(const config::CellConfig& cfg, const C
     if (++sum.periods % 50 == 0) {  // the status file a few times a second
       fill_status(cell, "production", hal::ns_to_s(now - t0), snap);
       snap.cycle_overruns = sum.overruns;
+      if (genicam) {
+        const auto g = genicam->status().camera;
+        snap.scanner_resent_packets = g.resent_packets;
+        snap.scanner_missing_packets = g.missing_packets;
+        snap.scanner_reconnects = g.opens > 1 ? g.opens - 1 : 0;
+      }
       status.publish(snap);
     }
     next += period;

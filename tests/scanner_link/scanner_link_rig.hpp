@@ -1,5 +1,5 @@
 #pragma once
-// A scanner-bridge simulator on an ephemeral port and a TcpScanner on it,
+// A scanner-bridge simulator on an ephemeral port and a ScannerLink on it,
 // with short timeouts so that every fault resolves well within a second.
 #include <gtest/gtest.h>
 
