@@ -1,5 +1,10 @@
 # `ovicut run` end to end on the real transports against a simulated plant on loopback.
-ovicut_test(run_e2e_test SOURCES run_e2e_test.cpp run_plant.cpp LINKS ovicut_app_sim LABELS sim)
+# The broker case uses tests/mqtt's rig (Debian's mosquitto on 127.0.0.1); a
+# build that leaves that area out (OVICUT_TEST_AREAS) gets it added here.
+if(NOT TARGET ovicut_mqtt_rig)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/mqtt ${CMAKE_CURRENT_BINARY_DIR}/mqtt)
+endif()
+ovicut_test(run_e2e_test SOURCES run_e2e_test.cpp run_plant.cpp LINKS ovicut_app_sim ovicut_mqtt_rig LABELS sim)
 target_compile_definitions(run_e2e_test PRIVATE OVICUT_BINARY="$<TARGET_FILE:ovicut>")
 add_dependencies(run_e2e_test ovicut)
 # The same with transport = "genicam" against the GigE Vision camera simulator

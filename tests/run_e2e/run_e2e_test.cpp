@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "app/journal/journal_reader.hpp"
+#include "broker_rig.hpp"
 #include "run_plant.hpp"
 #include "run_rig.hpp"
 
@@ -39,7 +40,7 @@ class RunE2E : public ::testing::Test {
     const test::RunRigPorts ports{plant_->valve_terminal_port(), plant_->scan_link_port(), plant_->cut_link_port(),
                                   plant_->scanner_port()};
     config_ = (dir_ / "cell.toml").string();
-    std::ofstream(config_) << test::run_config_text(dir_.string(), ports);
+    std::ofstream(config_) << test::run_config_text(dir_.string(), ports) << extra_config_;
     cfg_ = config::load_file(config_);  // the program loads the same file
     test::write_true_calibration(cfg_, cfg_.calibration.file, calibration_age_days);
     run_ = std::make_unique<test::RunProcess>(config_, log("run"));
@@ -59,6 +60,7 @@ class RunE2E : public ::testing::Test {
   }
 
   std::filesystem::path dir_;
+  std::string extra_config_;  // appended to the configuration (a section the shipped file lacks)
   config::CellConfig sim_cfg_, cfg_;
   std::string config_;
   std::unique_ptr<test::RunPlant> plant_;
@@ -100,6 +102,63 @@ TEST_F(RunE2E, OneCarcassThroughTheRealTransports) {
   // The plan files of carcass 1.
   for (const char* ext : {".plan.json", ".plan.svg", ".plan.mod"})
     EXPECT_TRUE(std::filesystem::exists(cfg_.paths.output_dir + "/carcass-1" + ext)) << ext;
+}
+
+// `ovicut run` publishes to the plant's broker (docs/mqtt.md): Debian's
+// mosquitto on 127.0.0.1, an independent subscriber sees the retained status
+// and online flag, the carcass's cycle record and the counters; an orderly
+// stop leaves online = false, retained.
+TEST_F(RunE2E, OneCarcassOnThePlantsBroker) {
+  if (test::mosquitto_binary().empty()) {
+    if (test::in_ci()) FAIL() << "mosquitto is not installed (scripts/setup.sh test installs it)";
+    GTEST_SKIP() << "mosquitto is not installed (scripts/setup.sh test)";
+  }
+  const int port = test::free_loopback_port();
+  test::Broker broker(test::make_temp_dir("run-e2e-broker"), port);
+  ASSERT_TRUE(broker.start());
+  const std::string prefix = "plant1/lamb/line2/cell3/";
+  test::Subscriber sup(port, "supervisor-run-e2e", prefix + "#", true);
+  ASSERT_TRUE(sup.start());
+  extra_config_ = "\n[mqtt]\nbroker = \"127.0.0.1:" + std::to_string(port) +
+                  "\"\nsite = \"plant1\"\narea = \"lamb\"\nline = \"line2\"\ncell = \"cell3\"\nkeepalive_s = 5\n";
+  ASSERT_NO_FATAL_FAILURE(start());
+  ASSERT_NO_FATAL_FAILURE(reset_and_start());
+  auto cycle_of_carcass_1 = [&](const std::vector<test::Message>& msgs) {
+    for (const auto& m : msgs) {
+      if (m.topic != prefix + "cycles") continue;
+      const auto j = m.json();
+      if (j.is_object() && j.value("carcass_id", 0) == 1) return true;
+    }
+    return false;
+  };
+  ASSERT_TRUE(sup.wait_for(cycle_of_carcass_1, 240s)) << test::file_text(log("run"));
+  nlohmann::json cycle;
+  for (const auto& m : sup.on(prefix + "cycles"))
+    if (m.json().value("carcass_id", 0) == 1) cycle = m.json();
+  EXPECT_EQ(cycle["result"], "completed") << cycle.dump();
+  EXPECT_EQ(cycle["cuts_done"], 7);
+  EXPECT_EQ(cycle["cuts"].size(), 7u);
+  EXPECT_GE(cycle["seq"].get<int>(), 1);
+  EXPECT_FALSE(cycle["calibration_date"].get<std::string>().empty());
+  // The status reached the broker, the counters count the carcass.
+  EXPECT_FALSE(sup.on(prefix + "status").empty());
+  ASSERT_TRUE(sup.wait_for(
+      [&](const std::vector<test::Message>&) {
+        for (const auto& m : sup.on(prefix + "counters"))
+          if (m.json().value("completed", 0) == 1) return true;
+        return false;
+      },
+      10s));
+  const auto code = run_->signal_and_wait(SIGTERM, 15s);
+  ASSERT_TRUE(code.has_value()) << "ovicut run did not stop on SIGTERM";
+  EXPECT_EQ(*code, 0) << test::file_text(log("run"));
+  // A supervisor that connects now is told, retained, that the cell is offline.
+  test::Subscriber late(port, "supervisor-late", prefix + "online", true);
+  ASSERT_TRUE(late.start());
+  ASSERT_TRUE(late.wait_for([](const std::vector<test::Message>& m) { return !m.empty(); }, 5s));
+  const auto online = late.messages().back();
+  EXPECT_TRUE(online.retained);
+  EXPECT_FALSE(online.json().value("online", true)) << online.payload;
 }
 
 TEST_F(RunE2E, SigtermMidCutStopsRobotsAndCutterAndLeavesTheClamps) {
