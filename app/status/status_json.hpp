@@ -3,7 +3,8 @@
 //
 //   {"state":"Execute","mode":"production","phase":"scan","carcass_id":17,
 //    "alarms":["PRESSURE_LOW"],"counters":{"carcasses_completed":16,
-//    "carcasses_aborted":1,"cuts_done":112,"alarms_raised":3,"cycle_overruns":0},
+//    "carcasses_aborted":1,"cuts_done":112,"alarms_raised":3,"cycle_overruns":0,
+//    "scanner_resent_packets":0,"scanner_missing_packets":0,"scanner_reconnects":0},
 //    "last_cycle_time_s":41.2,"uptime_s":3600.5,
 //    "compute_us":{"p99":85,"max":140},"sequence":9001,
 //    "pid":1234,"written_at":"2026-12-13T10:00:00.123456789Z","period_ms":200}
