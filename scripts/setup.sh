@@ -16,10 +16,10 @@ build_pkgs=(build-essential cmake ninja-build pkg-config git ccache
 # clang-format: the format check (tests/format); clang-14 + libfuzzer-14-dev:
 # the libFuzzer targets (tests/fuzz, scripts/test-fuzz.sh);
 # chromium/chromium-driver/python3-selenium: the HMI's browser test (tests/hmi);
-# mosquitto/mosquitto-clients: the real broker and mosquitto_sub of tests/mqtt.
+# mosquitto/mosquitto-clients: the real broker and mosquitto_sub of tests/mqtt; openssl: its TLS test's certificates.
 # aravis-tools-cli/aravis-tools: arv-tool reading the GenICam camera simulator (tests/genicam_camera).
 test_pkgs=(mbpoll qemu-system-x86 busybox-static cpio kmod xz-utils zstd clang-format clang-14 libfuzzer-14-dev
-  chromium chromium-driver python3-selenium mosquitto mosquitto-clients aravis-tools-cli aravis-tools)
+  chromium chromium-driver python3-selenium mosquitto mosquitto-clients aravis-tools-cli aravis-tools openssl)
 # The plan benchmark (scripts/bench-plan.sh): PCL side by side, process
 # start with hyperfine, peak RSS with /usr/bin/time. Never needed to build.
 bench_pkgs=(libpcl-dev hyperfine time)

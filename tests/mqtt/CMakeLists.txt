@@ -13,3 +13,6 @@ target_compile_definitions(mqtt_broker_test PRIVATE OVICUT_BINARY="$<TARGET_FILE
 add_dependencies(mqtt_broker_test ovicut)
 ovicut_test(mqtt_alloc_test SOURCES cycle_alloc_mqtt_test.cpp LINKS ovicut_app_sim ovicut_mqtt_rig ovicut_test_support
   LABELS sim)
+ovicut_test(mqtt_tls_test SOURCES tls_on_broker_test.cpp LINKS ovicut_mqtt_rig LABELS sim)
+target_compile_definitions(mqtt_tls_test PRIVATE OVICUT_BINARY="$<TARGET_FILE:ovicut>")
+add_dependencies(mqtt_tls_test ovicut)

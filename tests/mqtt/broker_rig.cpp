@@ -66,7 +66,8 @@ bool Broker::start() {
                       << "persistence true\n"
                       << "persistence_location " << dir_ << "/\n"
                       << "user root\n"  // no effect unless run as root (a CI container): keep the folder writable
-                      << "log_dest file " << dir_ << "/mosquitto.log\n";
+                      << "log_dest file " << dir_ << "/mosquitto.log\n"
+                      << extra_;
   const std::string bin = mosquitto_binary();
   pid_ = ::fork();
   if (pid_ == 0) {

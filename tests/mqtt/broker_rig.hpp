@@ -32,6 +32,8 @@ class Broker {
  public:
   Broker(std::string dir, int port) : dir_(std::move(dir)), port_(port) {}
   ~Broker() { kill_now(); }
+  // More mosquitto.conf lines (a second listener, TLS), before start().
+  void set_extra_config(std::string lines) { extra_ = std::move(lines); }
   bool start();  // waits until it accepts connections (bounded, 5 s)
   void stop();   // SIGTERM (it saves its persistence), waits
   void kill_now();
@@ -41,6 +43,7 @@ class Broker {
   std::string dir_;
   int port_;
   pid_t pid_ = -1;
+  std::string extra_;
 };
 
 struct Message {
