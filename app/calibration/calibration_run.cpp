@@ -77,6 +77,28 @@ void CalibrationRun::abandon() {
   step_ = CalibStep::Idle;
 }
 
+bool CalibrationRun::start_rollback() {
+  if (active_) return false;
+  rollback_failure_ = CalibFailure::None;
+  return worker_.submit_rollback();
+}
+
+CalibRunStatus CalibrationRun::poll_rollback() {
+  switch (worker_.poll()) {
+    case CalibSolveState::Idle:
+    case CalibSolveState::Busy:
+      return CalibRunStatus::Running;
+    case CalibSolveState::Done:
+      worker_.acknowledge();
+      return CalibRunStatus::Done;
+    case CalibSolveState::Failed:
+      rollback_failure_ = worker_.failure();
+      worker_.acknowledge();
+      return CalibRunStatus::Failed;
+  }
+  return CalibRunStatus::Running;
+}
+
 void CalibrationRun::go(CalibStep s, hal::Nanos now) {
   step_ = s;
   step_start_ = now;

@@ -72,6 +72,14 @@ class CalibrationRun {
   CalibRunStatus step(hal::Nanos now, const CalibIo& io);
   // Ends the run without saving (an alarm took the cell out of Execute).
   void abandon();
+  // A rollback to calib.json.previous on the worker (calibration_worker.hpp);
+  // never while a run is active. poll_rollback(): Running until the worker
+  // is done, then Done (result()) or Failed (rollback_failure(),
+  // rollback_error()), once.
+  bool start_rollback();
+  CalibRunStatus poll_rollback();
+  [[nodiscard]] CalibFailure rollback_failure() const { return rollback_failure_; }
+  [[nodiscard]] const char* rollback_error() const { return worker_.error(); }
 
   [[nodiscard]] bool active() const { return active_; }
   [[nodiscard]] CalibStep step_name() const { return step_; }
@@ -97,6 +105,7 @@ class CalibrationRun {
   CalibrationWorker worker_;
   std::vector<calib::Sample> samples_;  // reserved at construction
   CalibRunFailure failure_{};
+  CalibFailure rollback_failure_ = CalibFailure::None;
   CalibStep step_ = CalibStep::Idle;
   bool active_ = false;
   bool sent_ = false;  // this step's command went out

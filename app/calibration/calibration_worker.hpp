@@ -10,6 +10,14 @@
 // JSON text). A result that fails the solve or the check is not saved: the
 // last good calib.json stays as it was. Errors are values: poll() says
 // Failed and error() says why, in a fixed buffer.
+//
+// Rollback (`ovicut ctl CalibrationRollback`): every save first keeps the
+// calib.json it replaces as calib.json.previous. submit_rollback() reads
+// that file with the one reader, checks it with the same validity check
+// (age, residual limits) and, when it passes, swaps the two files: the
+// previous calibration is calib.json again and the one it replaces becomes
+// calib.json.previous (a second rollback undoes the first). Refused: nothing
+// changes on disk.
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -29,11 +37,13 @@ enum class CalibSolveState : std::uint8_t { Idle, Busy, Done, Failed };
 // Why a calibration run failed (the detail of its alarm).
 enum class CalibFailure : std::int32_t {
   None = 0,
-  SolveFailed = 1,   // the solver refused the set (too few, degenerate, numerical)
-  OverLimits = 2,    // rms residuals above the configured limits
-  SaveFailed = 3,    // calib.json could not be written
-  BadPoseList = 4,   // no pose pairs, more than the capacity, or fewer than the method needs
-  SampleFailed = 5,  // a sample could not be taken (robot or scanner)
+  SolveFailed = 1,      // the solver refused the set (too few, degenerate, numerical)
+  OverLimits = 2,       // rms residuals above the configured limits
+  SaveFailed = 3,       // calib.json could not be written
+  BadPoseList = 4,      // no pose pairs, more than the capacity, or fewer than the method needs
+  SampleFailed = 5,     // a sample could not be taken (robot or scanner)
+  NoPrevious = 6,       // rollback: no calib.json.previous, or it cannot be read
+  PreviousInvalid = 7,  // rollback: the previous calibration fails the validity check
 };
 
 struct CalibRunResult {
@@ -42,7 +52,12 @@ struct CalibRunResult {
   double rms_rot_deg = 0, rms_mm = 0;
   double variance_factor = 0;
   std::int64_t solve_time_us = 0;
+  std::int64_t valid_for_ns = 0;  // from now until its age limit (date + max_age_days)
+  bool rolled_back = false;       // the result of a rollback, not of a solve
 };
+
+// Where a calibration file's predecessor is kept.
+std::string previous_calibration_file(const std::string& file);
 
 class CalibrationWorker {
  public:
@@ -54,6 +69,8 @@ class CalibrationWorker {
 
   // Starts one solve of a copy of `samples` (at most capacity()). False when busy or too many.
   bool submit(std::span<const calib::Sample> samples);
+  // Starts a rollback to calib.json.previous (see above). False when busy.
+  bool submit_rollback();
   [[nodiscard]] CalibSolveState poll() const { return static_cast<CalibSolveState>(state_.load()); }
   // After Done: the result (valid until the next submit).
   [[nodiscard]] const CalibRunResult& result() const { return result_; }
@@ -70,6 +87,8 @@ class CalibrationWorker {
  private:
   void run();
   void solve();
+  void rollback();
+  bool keep_previous();
   void fail(CalibFailure f, const char* fmt, ...)
 #if defined(__GNUC__)
       __attribute__((format(printf, 3, 4)))
@@ -86,6 +105,7 @@ class CalibrationWorker {
   std::array<char, 256> error_{};
   std::atomic<int> state_{0};  // CalibSolveState
   std::atomic<bool> job_{false}, quit_{false};
+  bool rollback_job_ = false;  // written before job_, read after it
   mutable std::mutex mu_;
   mutable std::condition_variable cv_, done_cv_;
   std::thread thread_;

@@ -79,6 +79,7 @@ void Cell::step(hal::Nanos now) {
   InterlockMutator::blind(*this);
   judge_alarms(now);
   step_state(now);
+  step_rollback(now);   // a requested calibration rollback's outcome (off-thread file work)
   poll_sterilise(now);  // the dwell may end in any state (Suspended between carcasses)
   InterlockMutator::act(*this, now);
   write_outputs(now);

@@ -57,6 +57,11 @@ struct CellObserver {
   virtual void on_plan(std::uint32_t carcass, const PlanSummary& s, bool ok, const char* error) = 0;
   virtual void on_cut_done(std::uint32_t carcass, int cut_id, hal::Nanos now) = 0;
   virtual void on_carcass_end(const CarcassResult& r, hal::Nanos now) = 0;
+  // The calibration mode's steps and a rollback's outcome (journal record
+  // "calibration"): `what` a static text, index the pose pair (or 0).
+  virtual void on_calibration(const char* what, int index, int count, hal::Nanos now) {
+    (void)what, (void)index, (void)count, (void)now;
+  }
 };
 
 struct CellOptions {
@@ -90,6 +95,8 @@ class Cell final : public drivers::CommandGate {
 
   // The calibration the cell cuts with; invalid: production is refused.
   void set_calibration(const Pose& X, const Pose& Y, bool valid);
+  [[nodiscard]] const Pose& calibration_X() const { return X_; }
+  [[nodiscard]] bool calibration_usable() const { return calibration_ok(); }
   // When (this clock) the calibration passes its age limit: checked before
   // every carcass, so the carcass being cut finishes and the next is refused
   // with CALIBRATION_INVALID.
@@ -106,6 +113,12 @@ class Cell final : public drivers::CommandGate {
   // calibration (C1 instead of I2/I3) instead of production, then the cell
   // completes; false in states other than Stopped, Idle, Complete.
   bool request_calibration(const char** why = nullptr);
+  // Back to the calibration that calib.json replaced (calib.json.previous),
+  // after it passes the validity check, off the cycle's thread; in Stopped,
+  // Idle or Complete, outside the calibration mode. The outcome is journaled;
+  // a refused rollback raises CALIBRATION_INVALID and changes nothing.
+  bool request_calibration_rollback(const char** why = nullptr);
+  [[nodiscard]] bool rollback_pending() const { return rollback_pending_; }
   [[nodiscard]] bool calibration_requested() const { return calib_requested_; }
   // In calibration mode: from its Start until the cell leaves Execute.
   [[nodiscard]] bool calibrating() const { return calib_mode_; }
@@ -168,6 +181,8 @@ class Cell final : public drivers::CommandGate {
   void start_calibration(hal::Nanos now);
   void step_calibration(hal::Nanos now);
   void end_calibration_mode();
+  void step_rollback(hal::Nanos now);
+  void journal_calibration_step(hal::Nanos now);
 
   const config::CellConfig& cfg_;
   CellOptions opt_;
@@ -216,7 +231,10 @@ class Cell final : public drivers::CommandGate {
   bool calib_mode_ = false;  // the interlock table's Mode::Calibration
   std::uint32_t calibrations_done_ = 0;
   bool mutant_acted_ = false, mutant_outputs_ = false;  // InterlockMutator
-  bool blade_in_ = false;                               // a cut path was started and has not reached its retract
+  bool rollback_pending_ = false;
+  CalibStep calib_step_seen_ = CalibStep::Idle;  // the last step journaled
+  int calib_pose_seen_ = -1;
+  bool blade_in_ = false;  // a cut path was started and has not reached its retract
   bool retract_sent_ = false;
   // The blade's sterilisation overlaps the next carcass (docs/cell.md,
   // "Throughput"): the dwell runs at the park while the clamps open, the next

@@ -96,4 +96,14 @@ void JournalObserver::on_carcass_end(const CarcassResult& res, hal::Nanos now) {
   if (next_ != nullptr) next_->on_carcass_end(res, now);
 }
 
+void JournalObserver::on_calibration(const char* what, int index, int count, hal::Nanos now) {
+  JournalRecord r = base(RecordType::Calibration, 0, now);
+  r.a = index;
+  r.b = count;
+  r.set_text(what);
+  j_.append(r);
+  j_.request_sync();
+  if (next_ != nullptr) next_->on_calibration(what, index, count, now);
+}
+
 }  // namespace ovicut::app

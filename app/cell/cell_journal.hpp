@@ -22,6 +22,7 @@ class JournalObserver final : public CellObserver {
   void on_plan(std::uint32_t carcass, const PlanSummary& s, bool ok, const char* error) override;
   void on_cut_done(std::uint32_t carcass, int cut_id, hal::Nanos now) override;
   void on_carcass_end(const CarcassResult& r, hal::Nanos now) override;
+  void on_calibration(const char* what, int index, int count, hal::Nanos now) override;
 
  private:
   JournalRecord base(RecordType t, std::uint32_t carcass, hal::Nanos now) const;

@@ -22,6 +22,10 @@ bool apply_control_request(Cell& cell, Journal* journal, const ControlRequest& r
   if (r.command == ControlCommand::Acknowledge) {
     ok = alarm_active(cell, r.alarm);
     reason = ok ? "acknowledged" : "no such active alarm";
+  } else if (r.command == ControlCommand::Calibrate) {
+    ok = cell.request_calibration(&reason);
+  } else if (r.command == ControlCommand::CalibrationRollback) {
+    ok = cell.request_calibration_rollback(&reason);
   } else {
     ok = cell.command(to_cell_command(static_cast<int>(r.command)), &reason);
   }

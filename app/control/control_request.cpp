@@ -5,7 +5,8 @@
 namespace ovicut::app {
 namespace {
 constexpr std::array<const char*, kControlCommandCount> kNames = {
-    "Reset", "Start", "Stop", "Hold", "Unhold", "Suspend", "Unsuspend", "Abort", "Clear", "Acknowledge"};
+    "Reset",     "Start", "Stop",  "Hold",        "Unhold",    "Suspend",
+    "Unsuspend", "Abort", "Clear", "Acknowledge", "Calibrate", "CalibrationRollback"};
 
 char lower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
 bool blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }

@@ -20,9 +20,11 @@ enum class ControlCommand : std::uint8_t {
   Unsuspend,
   Abort,
   Clear,
-  Acknowledge
+  Acknowledge,
+  Calibrate,            // the next Start runs the calibration mode (docs/cli.md)
+  CalibrationRollback,  // back to calib.json.previous, checked first
 };
-inline constexpr int kControlCommandCount = 10;
+inline constexpr int kControlCommandCount = 12;
 
 inline constexpr std::size_t kControlSourceSize = 48;
 inline constexpr std::size_t kControlAlarmSize = 32;

@@ -173,7 +173,7 @@ struct SimCell::Impl {
     app::CellOptions co;
     co.carcass_limit = opt.carcasses;
     co.ignore_carcass_release = opt.valve_terminal == SimValveTerminal::External;
-    co.calibrate = opt.calibrate;  // calibration mode
+    co.calibrate = opt.calibrate && !opt.calibrate_on_command;  // calibration mode
     co.mutation = opt.mutation;
     co.calibration_file = !opt.calibration_file.empty() ? opt.calibration_file
                           : opt.out_dir.empty()         ? std::string()

@@ -66,6 +66,10 @@ struct SimRunOptions {
   // (the calibration must then be refused). calib.json goes to
   // calibration_file ("": out_dir/calib.json; neither: [calibration] file).
   bool calibrate = false;
+  // With calibrate: the plant is set for it (an empty hook, the monitor's
+  // calibration rules) but the cell is not told; the operator's Calibrate
+  // command (ctl, HMI, a test's on_step) asks for it.
+  bool calibrate_on_command = false;
   std::string calibration_file;
   // Production with this calibration (e.g. from the cell's calibration mode)
   // instead of one from the calibration sample generator.

@@ -1,6 +1,7 @@
 # The cell's calibration mode on the simulated cell: C1, the sequence,
 # the solve and calib.json, refusals, and no allocation in the cycle.
 ovicut_test(cell_calib_mode_test SOURCES calib_mode_test.cpp LINKS ovicut_app_sim LABELS sim)
+ovicut_test(cell_calib_rollback_test SOURCES calib_rollback_test.cpp LINKS ovicut_app_sim LABELS sim)
 ovicut_test(cell_calib_poses_test SOURCES calib_poses_test.cpp LINKS ovicut_app_sim LABELS unit)
 ovicut_test(cell_calib_alloc_test SOURCES calib_alloc_test.cpp LINKS ovicut_app_sim ovicut_test_support LABELS sim)
 

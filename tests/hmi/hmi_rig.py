@@ -20,15 +20,24 @@ def free_port():
 
 def fast_config(source_dir, path):
     text = open(os.path.join(source_dir, "config", "cell.sim.toml")).read()
-    # A carcass in about 26 s of real time instead of 100: robots 4 to 8 times
-    # faster than their models, a short scan hold and steriliser dwell.
+    # A carcass in seconds of real time instead of minutes: robots 4 to 8 times
+    # faster than their models (speeds and accelerations), a short scan hold
+    # and steriliser dwell.
     for old, new in (("hold_s = 2.0", "hold_s = 0.1"), ("steriliser_dwell_s = 8.0", "steriliser_dwell_s = 0.5"),
                      ("robot_speed_deg_s = 90.0", "robot_speed_deg_s = 720.0"),
                      # a wall-clock Modbus timeout: a loaded CI machine (chromium starting) must not lose the terminal
                      ("response_timeout_ms = 50", "response_timeout_ms = 1000"),
                      ("\nspeed_mm_s = 250\n", "\nspeed_mm_s = 2000\n"), ("\nspeed_mm_s = 500\n", "\nspeed_mm_s = 2000\n"),
                      ("joint_speed_deg_s = [180, 180, 185, 385, 400, 460]",
-                      "joint_speed_deg_s = [720, 720, 720, 900, 900, 900]")):
+                      "joint_speed_deg_s = [720, 720, 720, 900, 900, 900]"),
+                     ("joint_speed_deg_s = [110, 110, 110, 190, 150, 210]",
+                      "joint_speed_deg_s = [440, 440, 440, 760, 600, 840]"),
+                     # the robot simulator honours accelerations too: faster robots need both
+                     ("joint_accel_deg_s2 = [450, 450, 460, 960, 1000, 1150]",
+                      "joint_accel_deg_s2 = [7200, 7200, 7200, 9000, 9000, 9000]"),
+                     ("joint_accel_deg_s2 = [180, 180, 180, 310, 250, 350]",
+                      "joint_accel_deg_s2 = [2880, 2880, 2880, 4960, 4000, 5600]"),
+                     ("accel_mm_s2 = 4000", "accel_mm_s2 = 32000"), ("accel_mm_s2 = 1500", "accel_mm_s2 = 48000")):
         assert old in text, old
         text = text.replace(old, new)
     with open(path, "w") as f:
