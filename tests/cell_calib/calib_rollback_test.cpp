@@ -141,7 +141,8 @@ TEST(CalibrationRollback, OperatorCalibratesThenRollsBackOnTheSimulatedCell) {
     if (c.state() != last || steps == 0) {
       last = c.state();
       trace += std::string(app::to_string(last)) + " ";
-      for (std::size_t k = 0; k < c.alarms().size(); ++k) trace += std::string("[") + app::to_string(c.alarms()[k].code) + "] ";
+      for (std::size_t k = 0; k < c.alarms().size(); ++k)
+        trace += std::string("[") + app::to_string(c.alarms()[k].code) + "] ";
     }
     if (++steps > 2'000'000) stop.store(true);  // bounded: ~2 h of simulated 4 ms cycles
     switch (step) {
@@ -205,7 +206,8 @@ TEST(CalibrationRollback, OperatorCalibratesThenRollsBackOnTheSimulatedCell) {
   EXPECT_NE(journal.find("rollback requested"), std::string::npos);
   EXPECT_NE(journal.find("rolled back to calib.json.previous"), std::string::npos);
   std::size_t measure = 0;
-  for (std::size_t at = journal.find("calib_measure"); at != std::string::npos; at = journal.find("calib_measure", at + 1))
+  for (std::size_t at = journal.find("calib_measure"); at != std::string::npos;
+       at = journal.find("calib_measure", at + 1))
     ++measure;
   EXPECT_EQ(measure, cfg.calibration.scan_robot_poses.size()) << "one Measure record per pose pair";
 }
