@@ -33,7 +33,7 @@ fuzz_lib(fuzz_lib_scan SOURCES app/scanning/ply_parse.cpp)
 fuzz_lib(fuzz_lib_calib SOURCES app/calibration/sample_file.cpp app/calibration/calib_json.cpp app/support/json_syntax.cpp
   app/support/atomic_file.cpp algo/calib/so3.cpp LINKS nlohmann_json::nlohmann_json)
 fuzz_lib(fuzz_lib_config SOURCES config/loader.cpp config/toml_section.cpp config/load_calibration.cpp
-  config/load_cell.cpp config/load_hmi.cpp config/load_process.cpp config/load_robots.cpp config/load_valve_terminal.cpp
+  config/load_cell.cpp config/load_hmi.cpp config/load_mqtt.cpp config/load_process.cpp config/load_robots.cpp config/load_valve_terminal.cpp
   LINKS PkgConfig::TOMLPP)
 target_sources(fuzz_lib_config PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/embedded_sim_config.cpp)
 fuzz_lib(fuzz_lib_journal SOURCES app/journal/journal_format.cpp app/journal/journal_reader.cpp
