@@ -40,7 +40,7 @@ fuzz_lib(fuzz_lib_journal SOURCES app/journal/journal_format.cpp app/journal/jou
   app/journal/journal_record.cpp)
 fuzz_lib(fuzz_lib_scanner SOURCES drivers/scanner_link/scanner_wire.cpp)
 fuzz_lib(fuzz_lib_modbus SOURCES hal/clock.cpp hal/linux/libmodbus_master.cpp
-  drivers/valve_terminal/valve_terminal.cpp LINKS PkgConfig::MODBUS Threads::Threads)
+  drivers/valve_terminal/valve_terminal.cpp drivers/driver_error.cpp LINKS PkgConfig::MODBUS Threads::Threads)
 fuzz_lib(fuzz_lib_can SOURCES drivers/robot_link/crc.cpp drivers/robot_link/protocol.cpp
   drivers/robot_link/wire_pose.cpp hal/linux/udp_can_bus.cpp)
 
