@@ -7,12 +7,11 @@
 // gives it the scanning robot's true pose instead). Prints one line on
 // stdout once the camera answers. Exit: 0 after a signal, 2 for bad options,
 // 4 when the camera cannot run (no such local address, GVCP port taken).
-#include <pthread.h>
-#include <signal.h>
 
 #include <cstdio>
 #include <string>
 
+#include "app/cli/stop_signals.hpp"
 #include "app/cli/commands.hpp"
 #include "app/cli/exit_codes.hpp"
 #include "sim/carcass/carcass_model.hpp"
@@ -39,11 +38,7 @@ int run_sim_camera(const config::CellConfig& cfg, const SimCameraOptions& o) {
                  o.pixel_format.c_str());
     return kExitBadInput;
   }
-  sigset_t stop_signals, old;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, &old);
+  const StopSignals stop;  // before the server's threads exist (stop_signals.hpp)
 
   const sim::ScannerModel model(cfg.scanner, cfg.sim);
   const sim::CarcassModel carcass = sim::CarcassModel::random(cfg.sim.seed);
@@ -68,15 +63,10 @@ int run_sim_camera(const config::CellConfig& cfg, const SimCameraOptions& o) {
       std::printf("sim-camera: GigE Vision camera %s on %s (%ux%u, scan pose %d)\n", o.serial.c_str(),
                   o.address.c_str(), opts.width, opts.height, o.pose);
       std::fflush(stdout);
-      for (;;) {  // each wait is bounded; the loop ends on the first stop signal
-        timespec ts{1, 0};
-        const int sig = sigtimedwait(&stop_signals, nullptr, &ts);
-        if (sig == SIGINT || sig == SIGTERM) break;
-      }
+      stop.wait();
       camera.stop();
     }
   }
-  pthread_sigmask(SIG_SETMASK, &old, nullptr);
   return rc;
 }
 

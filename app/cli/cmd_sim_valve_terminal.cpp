@@ -3,14 +3,13 @@
 // until SIGINT or SIGTERM. Prints one line on stdout once it listens
 // (port 0: the port the kernel chose). Exit: 0 after a signal, 2 for an
 // unknown fault or a port outside 0..65535, 4 when it cannot listen.
-#include <pthread.h>
-#include <signal.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <string>
 
+#include "app/cli/stop_signals.hpp"
 #include "app/cli/commands.hpp"
 #include "app/cli/exit_codes.hpp"
 #include "sim/valve_terminal/faults.hpp"
@@ -47,12 +46,7 @@ int run_sim_valve_terminal(const config::CellConfig& cfg, const SimValveTerminal
     return kExitBadInput;
   }
 
-  // Block the stop signals before the server thread exists, so that only sigtimedwait sees them.
-  sigset_t stop_signals, old;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, &old);
+  const StopSignals stop;  // before the server's threads exist (stop_signals.hpp)
 
   sim::VtServerOptions so;
   so.port = static_cast<std::uint16_t>(o.port);
@@ -71,15 +65,10 @@ int run_sim_valve_terminal(const config::CellConfig& cfg, const SimValveTerminal
       std::printf("sim-valve-terminal: listening on 127.0.0.1:%u (fault %s)\n", static_cast<unsigned>(*port),
                   fault ? sim::to_string(*fault) : "none");
       std::fflush(stdout);
-      for (;;) {  // each wait is bounded; the loop ends on the first stop signal
-        timespec ts{1, 0};
-        const int sig = sigtimedwait(&stop_signals, nullptr, &ts);
-        if (sig == SIGINT || sig == SIGTERM) break;
-      }
+      stop.wait();
       server.stop();
     }
   }
-  pthread_sigmask(SIG_SETMASK, &old, nullptr);
   return rc;
 }
 
