@@ -211,3 +211,51 @@ TEST(CalibrationRollback, OperatorCalibratesThenRollsBackOnTheSimulatedCell) {
     ++measure;
   EXPECT_EQ(measure, cfg.calibration.scan_robot_poses.size()) << "one Measure record per pose pair";
 }
+
+// A rollback with nothing to go back to: the cell raises CALIBRATION_INVALID
+// (detail: no previous) and keeps cutting with what it has.
+TEST(CalibrationRollback, RefusedRollbackRaisesCalibrationInvalidAndChangesNothing) {
+  const auto cfg = config::load_embedded_sim();
+  const std::string dir = scratch("refused");
+  const std::string file = dir + "/calib.json";
+  ASSERT_TRUE(app::write_calib_json(file, calibration_at(123, 1)));
+  simulation::SimRunOptions o;
+  o.carcasses = 0;
+  o.calibrate = true;
+  o.calibrate_on_command = true;
+  o.valve_terminal = simulation::SimValveTerminal::InProcess;
+  o.progress = false;
+  o.calibration_file = file;
+  o.external_operator = true;
+  std::atomic<bool> stop{false};
+  o.stop = &stop;
+  bool requested = false, alarm = false;
+  double x_before = 0, x_after = 0;
+  std::uint64_t steps = 0;
+  o.on_step = [&](simulation::SimCell& s) {
+    app::Cell& c = s.cell();
+    if (++steps > 100'000) stop.store(true);  // bounded
+    if (!requested) {
+      if (c.state() == app::State::Stopped) c.command(app::Command::Reset);
+      if (c.state() != app::State::Idle) return;
+      x_before = c.calibration_X().t.x();
+      app::ControlRequest r;
+      r.command = app::ControlCommand::CalibrationRollback;
+      requested = app::apply_control_request(c, nullptr, r, 0, nullptr);
+      return;
+    }
+    if (c.rollback_pending()) return;
+    for (std::size_t k = 0; k < c.alarms().size(); ++k)
+      alarm = alarm || (c.alarms()[k].code == app::AlarmCode::CalibrationInvalid &&
+                        c.alarms()[k].detail == static_cast<std::int32_t>(app::CalibFailure::NoPrevious));
+    x_after = c.calibration_X().t.x();
+    stop.store(true);
+  };
+  simulation::SimCell sim(cfg, o);
+  (void)sim.run();
+  ASSERT_TRUE(requested);
+  EXPECT_TRUE(alarm) << "CALIBRATION_INVALID with detail NoPrevious";
+  EXPECT_DOUBLE_EQ(x_after, x_before) << "the cell's calibration is unchanged";
+  EXPECT_DOUBLE_EQ(x_of(file), 123);
+  EXPECT_FALSE(std::filesystem::exists(app::previous_calibration_file(file)));
+}
