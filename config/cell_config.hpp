@@ -127,6 +127,7 @@ struct ScannerConfig {
   std::string serial;                // genicam: DeviceSerialNumber (or "" and address)
   double exposure_us = 0;            // genicam: ExposureTime; 0: as the camera is
   std::string pixel_format;          // genicam: "Coord3D_ABC32f", "Coord3D_C16", or "" (as the camera is)
+  int frame_retries = 2;             // genicam: an incomplete frame is triggered again this often
   double working_distance_mm = 640;  // best focus (the paper)
   double range_min_mm = 400, range_max_mm = 900;
   double fov_h_deg = 60, fov_v_deg = 45;

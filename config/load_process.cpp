@@ -57,6 +57,7 @@ void load_genicam_scanner(Section& s, ScannerConfig& c) {
   c.exposure_us = s.real("exposure_us", 0, 1e6);
   const auto pf = s.choice("pixel_format", {"camera", "Coord3D_ABC32f", "Coord3D_C16"});
   c.pixel_format = pf == 0 ? "" : pf == 1 ? "Coord3D_ABC32f" : "Coord3D_C16";
+  if (s.has("frame_retries")) c.frame_retries = s.int32("frame_retries", 0, 5);
 }
 }  // namespace
 

@@ -64,6 +64,8 @@ Expected<void, DriverError> GenicamScanner::configure() {
         DriverError::make(DriverErrorCode::BadSetting, "scanner (genicam): reconnect delays must be 0 < min <= max"));
   if (opt_.wait_slice <= 0 || opt_.period <= 0)
     return unexpected(DriverError::make(DriverErrorCode::BadSetting, "scanner (genicam): step period must be > 0"));
+  if (opt_.frame_retries < 0)
+    return unexpected(DriverError::make(DriverErrorCode::BadSetting, "scanner.frame_retries: must be >= 0"));
   delay_ = opt_.reconnect_min;
   return {};
 }
@@ -129,7 +131,10 @@ void GenicamScanner::try_open(hal::Nanos now) {
 
 void GenicamScanner::step(hal::Nanos now) {
   const bool job = job_.load(std::memory_order_acquire);
-  if (job && deadline_ < 0) deadline_ = now + opt_.frame_timeout;
+  if (job && deadline_ < 0) {
+    deadline_ = now + opt_.frame_timeout;
+    retries_left_ = opt_.frame_retries;
+  }
   if (job && target_job_) {
     finish(GenicamError::Unsupported, "a GenICam 3D camera does not measure the calibration target");
   } else if (phase_ != Phase::Closed && camera_.lost()) {
@@ -169,6 +174,11 @@ void GenicamScanner::step_armed(hal::Nanos now) {
   const auto f = camera_.wait_frame(opt_.wait_slice, v, got);
   if (f != hal::CameraFault::None) {
     phase_ = Phase::Open;
+    if (f == hal::CameraFault::Incomplete && retries_left_ > 0) {
+      --retries_left_;  // the next step triggers again; that frame has its own timeout
+      retried_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
     finish(from_fault(f), camera_.detail());
     if (f == hal::CameraFault::Lost) close_and_back_off(now);
     return;
@@ -198,6 +208,7 @@ GenicamStatus GenicamScanner::status() const {
   s.last_error = last_error();
   s.scans = scans_.load(std::memory_order_relaxed);
   s.failed_scans = failed_.load(std::memory_order_relaxed);
+  s.retried_frames = retried_.load(std::memory_order_relaxed);
   s.camera.frames = frames_.load(std::memory_order_relaxed);
   s.camera.failed_frames = failed_frames_.load(std::memory_order_relaxed);
   s.camera.resent_packets = resent_.load(std::memory_order_relaxed);

@@ -49,6 +49,10 @@ struct GenicamScannerOptions {
   hal::Nanos reconnect_max = hal::ms_to_ns(2000);
   hal::Nanos wait_slice = hal::ms_to_ns(2);  // one step's wait for a frame
   hal::Nanos period = hal::ms_to_ns(2);      // start_thread(): one step per period at most
+  // An incomplete frame (GVSP packets lost and not resent) is triggered
+  // again this many times before the scan fails: the carcass stands still at
+  // the pose, so a second capture is as good as the first.
+  int frame_retries = 2;
 };
 
 enum class GenicamError : std::uint8_t {
@@ -69,6 +73,7 @@ struct GenicamStatus {
   bool connected = false;
   GenicamError last_error = GenicamError::None;
   std::uint64_t scans = 0, failed_scans = 0;
+  std::uint64_t retried_frames = 0;  // incomplete frames triggered again (frame_retries)
   hal::CameraCounters camera;
 };
 
@@ -115,6 +120,7 @@ class GenicamScanner final : public hal::Scanner {
   Phase phase_ = Phase::Closed;  // driver thread only
   hal::Nanos next_attempt_ = 0, delay_;
   hal::Nanos deadline_ = -1;  // of the job step() is working on; -1: none seen yet
+  int retries_left_ = 0;      // of the job step() is working on
   GenicamError open_error_ = GenicamError::NotFound;
 
   cloud::PointCloud* out_ = nullptr;  // written by the caller while Idle, read after job_
@@ -123,7 +129,7 @@ class GenicamScanner final : public hal::Scanner {
   std::atomic<hal::ScanState> state_{hal::ScanState::Idle};
   std::atomic<GenicamError> error_{GenicamError::None};
   std::atomic<bool> job_{false}, connected_{false}, quit_{false};
-  std::atomic<std::uint64_t> scans_{0}, failed_{0};
+  std::atomic<std::uint64_t> scans_{0}, failed_{0}, retried_{0};
   // The camera's counters, copied after every step (status() from any thread).
   std::atomic<std::uint64_t> frames_{0}, failed_frames_{0}, resent_{0}, missing_{0};
   std::atomic<std::uint32_t> opens_{0};

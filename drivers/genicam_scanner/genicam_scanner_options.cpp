@@ -14,6 +14,7 @@ hal::AravisCameraOptions aravis_camera_options(const config::ScannerConfig& cfg)
 GenicamScannerOptions genicam_scanner_options(const config::ScannerConfig& cfg) {
   GenicamScannerOptions o;
   o.frame_timeout = hal::ms_to_ns(cfg.trigger_timeout_ms);
+  o.frame_retries = cfg.frame_retries;
   return o;
 }
 

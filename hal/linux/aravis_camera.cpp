@@ -175,11 +175,14 @@ CameraFault AravisCamera::wait_frame(Nanos wait, scan3d::FrameView& out, bool& g
   const ArvBufferStatus st = arv_buffer_get_status(b);
   if (st != ARV_BUFFER_STATUS_SUCCESS) {
     arv_stream_push_buffer(stream(stream_), b);
-    const char* why = st == ARV_BUFFER_STATUS_MISSING_PACKETS ? "missing packets after resend requests"
-                      : st == ARV_BUFFER_STATUS_SIZE_MISMATCH ? "frame larger than the buffer"
-                      : st == ARV_BUFFER_STATUS_TIMEOUT       ? "frame not complete within the frame retention"
-                                                              : "frame refused by the stream";
-    return fail(CameraFault::Incomplete, why);
+    const char* why = st == ARV_BUFFER_STATUS_MISSING_PACKETS   ? "missing packets after resend requests"
+                      : st == ARV_BUFFER_STATUS_SIZE_MISMATCH   ? "frame larger than the buffer"
+                      : st == ARV_BUFFER_STATUS_TIMEOUT         ? "frame not complete within the frame retention"
+                      : st == ARV_BUFFER_STATUS_WRONG_PACKET_ID ? "a packet of another frame in the frame"
+                      : st == ARV_BUFFER_STATUS_ABORTED         ? "frame aborted by the stream"
+                                                                : "frame refused by the stream";
+    std::snprintf(detail_.data(), detail_.size(), "%s (ArvBufferStatus %d)", why, static_cast<int>(st));
+    return CameraFault::Incomplete;
   }
   held_ = b;
   size_t size = 0;

@@ -41,6 +41,21 @@ TEST(GenicamConfig, BySerial) {
   EXPECT_EQ(cam.pixel_format, "Coord3D_C16");
   EXPECT_DOUBLE_EQ(cam.exposure_us, 8000);
   EXPECT_EQ(drivers::genicam_scanner_options(c.scanner).frame_timeout, hal::ms_to_ns(c.scanner.trigger_timeout_ms));
+  EXPECT_EQ(drivers::genicam_scanner_options(c.scanner).frame_retries, 2);  // absent: 2
+}
+
+TEST(GenicamConfig, FrameRetriesAreReadAndBounded) {
+  const std::string head =
+      "transport = \"genicam\"\naddress = \"\"\nserial = \"S\"\nexposure_us = 0\n"
+      "pixel_format = \"camera\"\n";
+  const auto c = config::load_string(with_scanner(head + "frame_retries = 0\n"), "t.toml");
+  EXPECT_EQ(drivers::genicam_scanner_options(c.scanner).frame_retries, 0);
+  EXPECT_NE(error_of(with_scanner(head + "frame_retries = 6\n")).find("scanner.frame_retries"), std::string::npos);
+  EXPECT_NE(error_of(with_scanner(head + "frame_retries = -1\n")).find("scanner.frame_retries"), std::string::npos);
+  // Not a key of the bridge.
+  EXPECT_NE(error_of(with_scanner("transport = \"tcp\"\naddress = \"127.0.0.1:47300\"\nframe_retries = 1\n"))
+                .find("scanner.frame_retries"),
+            std::string::npos);
 }
 
 TEST(GenicamConfig, ByAddressAsTheCameraIs) {

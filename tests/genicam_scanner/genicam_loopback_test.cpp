@@ -105,7 +105,8 @@ TEST(GenicamLoopback, FullScanSequenceBothFormats) {
     EXPECT_EQ(st.scans, 5u);
     EXPECT_GE(st.camera.frames, 5u);
     EXPECT_EQ(st.camera.opens, 1u);
-    EXPECT_EQ(r.camera->frames(), 5u);  // one frame per software trigger
+    // One frame per software trigger (and one more per incomplete frame retried).
+    EXPECT_EQ(r.camera->frames(), 5u + st.retried_frames);
   }
 }
 
@@ -131,12 +132,17 @@ TEST(GenicamLoopback, IncompleteFrameFailsAndCountsMissingPackets) {
   r.scanner->start_thread();
   ASSERT_TRUE(r.wait_connected(5000));
   ASSERT_EQ(r.scan(), hal::ScanState::Ready) << r.scanner->reason();
+  const auto before = r.scanner->status();
+  const auto frames_before = r.camera->frames();
   r.camera->set_lost_packet_ratio(0.2);  // and the fake camera ignores resend requests
   ASSERT_EQ(r.scan(), hal::ScanState::Failed);
   EXPECT_EQ(r.scanner->last_error(), drivers::GenicamError::Incomplete) << r.scanner->reason();
   const auto st = r.scanner->status();
   EXPECT_GT(st.camera.missing_packets, 0u);
   EXPECT_GT(st.camera.failed_frames, 0u);
+  // Triggered 1 + frame_retries times, each frame incomplete, before it failed.
+  EXPECT_EQ(st.retried_frames - before.retried_frames, 2u);
+  EXPECT_EQ(r.camera->frames() - frames_before, 3u);
   r.camera->set_lost_packet_ratio(0.0);
   EXPECT_EQ(r.scan(), hal::ScanState::Ready) << r.scanner->reason();  // the camera was kept
 }
@@ -178,16 +184,9 @@ TEST(GenicamLoopback, CameraStoppingMidScanAndComingBack) {
       "back: connected after %lld ms\n",
       static_cast<long long>(
           std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t2).count()));
-  // The first frame of the fresh camera was once refused by the stream under
-  // heavy load (a buffer status other than success, in the gate's run; not
-  // understood, see the closing note): one more trigger is allowed, and only
-  // for an incomplete frame. The camera is kept through it (no reopen).
-  hal::ScanState st = r.scan();
-  if (st == hal::ScanState::Failed && r.scanner->last_error() == drivers::GenicamError::Incomplete) {
-    std::printf("back: first frame incomplete (%s), triggering once more\n", r.scanner->reason());
-    st = r.scan();
-  }
-  ASSERT_EQ(st, hal::ScanState::Ready) << r.scanner->reason();
+  // An incomplete first frame of the fresh camera (seen under heavy load) is
+  // the driver's to retry (frame_retries), not this test's.
+  ASSERT_EQ(r.scan(), hal::ScanState::Ready) << r.scanner->reason();
   expect_plane(r.cloud, plane_points(r.cam_opt), 1e-3);
   EXPECT_GE(r.scanner->status().camera.opens, 2u);
 }

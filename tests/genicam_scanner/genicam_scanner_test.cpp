@@ -20,6 +20,7 @@ class ScriptedCamera final : public hal::Camera3d {
   hal::CameraFault open_fault = hal::CameraFault::NotFound;
   bool frame_on_trigger = true;
   hal::CameraFault frame_fault = hal::CameraFault::None;
+  int faulty_frames = -1;  // frames that get frame_fault before good ones come; -1: all
   std::atomic<bool> lost_flag{false};
   int opens = 0, closes = 0, triggers = 0;
   std::vector<std::byte> frame = std::vector<std::byte>(12 * 4);  // 2 x 2 ABC32f
@@ -53,14 +54,15 @@ class ScriptedCamera final : public hal::Camera3d {
   [[nodiscard]] bool is_open() const override { return is_open_; }
   hal::CameraFault trigger() override {
     ++triggers;
-    pending_ = frame_on_trigger || frame_fault != hal::CameraFault::None;
+    pending_ = frame_on_trigger || faulting();
     return hal::CameraFault::None;
   }
   hal::CameraFault wait_frame(hal::Nanos, scan3d::FrameView& out, bool& got) override {
     got = false;
     if (!pending_) return hal::CameraFault::None;
     pending_ = false;
-    if (frame_fault != hal::CameraFault::None) {
+    if (faulting()) {
+      if (faulty_frames > 0) --faulty_frames;
       std::strcpy(detail_, "missing packets after resend requests");
       return frame_fault;
     }
@@ -74,6 +76,7 @@ class ScriptedCamera final : public hal::Camera3d {
   [[nodiscard]] const char* detail() const override { return detail_; }
 
  private:
+  [[nodiscard]] bool faulting() const { return frame_fault != hal::CameraFault::None && faulty_frames != 0; }
   bool is_open_ = false, pending_ = false;
   char detail_[128] = "";
 };
@@ -85,7 +88,8 @@ struct Machine {
   std::unique_ptr<drivers::GenicamScanner> s;
   cloud::PointCloud cloud{16};
 
-  Machine() {
+  explicit Machine(int frame_retries = 2) {
+    opt.frame_retries = frame_retries;
     opt.frame_timeout = hal::ms_to_ns(1000);
     opt.reconnect_min = hal::ms_to_ns(100);
     opt.reconnect_max = hal::ms_to_ns(400);
@@ -172,7 +176,7 @@ TEST(GenicamScanner, ASlowOpenDoesNotEatTheFramesTimeout) {
   EXPECT_EQ(m.s->last_error(), drivers::GenicamError::Timeout);
 }
 
-TEST(GenicamScanner, IncompleteFrameFailsAndKeepsTheCamera) {
+TEST(GenicamScanner, IncompleteFrameFailsAfterItsRetriesAndKeepsTheCamera) {
   Machine m;
   m.run_ms(1);
   m.cam.frame_fault = hal::CameraFault::Incomplete;
@@ -180,8 +184,40 @@ TEST(GenicamScanner, IncompleteFrameFailsAndKeepsTheCamera) {
   ASSERT_EQ(m.finish(), hal::ScanState::Failed);
   EXPECT_EQ(m.s->last_error(), drivers::GenicamError::Incomplete);
   EXPECT_NE(std::string(m.s->reason()).find("missing packets"), std::string::npos) << m.s->reason();
+  EXPECT_EQ(m.cam.triggers, 1 + m.opt.frame_retries);
+  EXPECT_EQ(m.s->status().retried_frames, static_cast<std::uint64_t>(m.opt.frame_retries));
   EXPECT_EQ(m.cam.closes, 0);
   EXPECT_TRUE(m.s->connected());
+}
+
+TEST(GenicamScanner, IncompleteFramesWithinTheRetriesGiveTheScan) {
+  Machine m;
+  ASSERT_EQ(m.opt.frame_retries, 2);
+  m.run_ms(1);
+  m.cam.frame_fault = hal::CameraFault::Incomplete;
+  m.cam.faulty_frames = 2;
+  ASSERT_TRUE(m.s->trigger(m.cloud));
+  ASSERT_EQ(m.finish(), hal::ScanState::Ready);
+  EXPECT_EQ(m.cam.triggers, 3);
+  EXPECT_EQ(m.cloud.size(), 3u);
+  EXPECT_EQ(m.s->status().retried_frames, 2u);
+  // The next scan has its retries again.
+  m.s->acknowledge();
+  m.cam.faulty_frames = 2;
+  ASSERT_TRUE(m.s->trigger(m.cloud));
+  EXPECT_EQ(m.finish(), hal::ScanState::Ready);
+  EXPECT_EQ(m.s->status().retried_frames, 4u);
+}
+
+TEST(GenicamScanner, NoRetriesFailsOnTheFirstIncompleteFrame) {
+  Machine m(0);
+  m.run_ms(1);
+  m.cam.frame_fault = hal::CameraFault::Incomplete;
+  m.cam.faulty_frames = 1;
+  ASSERT_TRUE(m.s->trigger(m.cloud));
+  ASSERT_EQ(m.finish(), hal::ScanState::Failed);
+  EXPECT_EQ(m.cam.triggers, 1);
+  EXPECT_EQ(m.s->status().retried_frames, 0u);
 }
 
 TEST(GenicamScanner, LostCameraFailsTheScanAndReconnectsWithBackoff) {

@@ -47,7 +47,8 @@ TEST(RunE2EGenicam, OneCarcassScannedThroughGigEVision) {
         auto s = status();
         return s && std::strcmp(s->state, "Idle") == 0;
       },
-      30s));
+      30s))
+      << "status: " << test::file_text(cfg.paths.status);
   ASSERT_EQ(ctl("Start"), 0);
   ASSERT_TRUE(test::wait_for(
       [&] {
@@ -55,6 +56,7 @@ TEST(RunE2EGenicam, OneCarcassScannedThroughGigEVision) {
         return s && (s->carcasses_completed >= 1 || s->carcasses_aborted >= 1);
       },
       240s))
+      << "status: " << test::file_text(cfg.paths.status) << "\nrun log:\n"
       << test::file_text(run_log);
   const auto s = *status();
   EXPECT_EQ(s.carcasses_completed, 1u) << test::file_text(run_log);
