@@ -68,6 +68,12 @@ bool Cell::command(Command c, const char** why) {
     if (why != nullptr) *why = "E-stop chain, guard or valve terminal not healthy";
     return false;
   }
+  // A rollback swaps X and Y when its file check ends: a carcass started
+  // before that would be scanned with one calibration and cut with the other.
+  if (c == Command::Start && rollback_pending_) {
+    if (why != nullptr) *why = "a calibration rollback is being checked";
+    return false;
+  }
   enter(*next, now_);
   if (why != nullptr) *why = "accepted";
   return true;

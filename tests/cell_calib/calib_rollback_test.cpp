@@ -213,7 +213,9 @@ TEST(CalibrationRollback, OperatorCalibratesThenRollsBackOnTheSimulatedCell) {
 }
 
 // A rollback with nothing to go back to: the cell raises CALIBRATION_INVALID
-// (detail: no previous) and keeps cutting with what it has.
+// (detail: no previous) and keeps cutting with what it has. While the check
+// runs, Start is refused (no carcass scanned with one X, Y and cut with the
+// other).
 TEST(CalibrationRollback, RefusedRollbackRaisesCalibrationInvalidAndChangesNothing) {
   const auto cfg = config::load_embedded_sim();
   const std::string dir = scratch("refused");
@@ -229,7 +231,9 @@ TEST(CalibrationRollback, RefusedRollbackRaisesCalibrationInvalidAndChangesNothi
   o.external_operator = true;
   std::atomic<bool> stop{false};
   o.stop = &stop;
-  bool requested = false, alarm = false;
+  bool requested = false, alarm = false, start_refused = false;
+  int idle_steps = 0;
+  const char* start_why = "";
   double x_before = 0, x_after = 0;
   std::uint64_t steps = 0;
   o.on_step = [&](simulation::SimCell& s) {
@@ -237,11 +241,12 @@ TEST(CalibrationRollback, RefusedRollbackRaisesCalibrationInvalidAndChangesNothi
     if (++steps > 100'000) stop.store(true);  // bounded
     if (!requested) {
       if (c.state() == app::State::Stopped) c.command(app::Command::Reset);
-      if (c.state() != app::State::Idle) return;
+      if (c.state() != app::State::Idle || ++idle_steps < 250) return;  // 1 s: the E-stop chain read healthy
       x_before = c.calibration_X().t.x();
       app::ControlRequest r;
       r.command = app::ControlCommand::CalibrationRollback;
       requested = app::apply_control_request(c, nullptr, r, 0, nullptr);
+      start_refused = c.rollback_pending() && !c.command(app::Command::Start, &start_why);
       return;
     }
     if (c.rollback_pending()) return;
@@ -254,6 +259,8 @@ TEST(CalibrationRollback, RefusedRollbackRaisesCalibrationInvalidAndChangesNothi
   simulation::SimCell sim(cfg, o);
   (void)sim.run();
   ASSERT_TRUE(requested);
+  EXPECT_TRUE(start_refused) << "Start while the rollback is checked: " << start_why;
+  EXPECT_NE(std::string(start_why).find("rollback"), std::string::npos) << start_why;
   EXPECT_TRUE(alarm) << "CALIBRATION_INVALID with detail NoPrevious";
   EXPECT_DOUBLE_EQ(x_after, x_before) << "the cell's calibration is unchanged";
   EXPECT_DOUBLE_EQ(x_of(file), 123);
