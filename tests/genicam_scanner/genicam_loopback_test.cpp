@@ -184,9 +184,19 @@ TEST(GenicamLoopback, CameraStoppingMidScanAndComingBack) {
       "back: connected after %lld ms\n",
       static_cast<long long>(
           std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t2).count()));
-  // An incomplete first frame of the fresh camera (seen under heavy load) is
-  // the driver's to retry (frame_retries), not this test's.
-  ASSERT_EQ(r.scan(), hal::ScanState::Ready) << r.scanner->reason();
+  // An incomplete first frame of the fresh camera (seen under heavy load:
+  // ArvBufferStatus CLEARED, a frame whose first packet Aravis could not
+  // size) is the driver's to retry (frame_retries). A first frame that does
+  // not arrive within the 800 ms timeout at all (seen once, in a gate run
+  // beside two compiling sessions) closes and reopens the camera as any
+  // frame timeout does; the scan after that must succeed.
+  hal::ScanState st = r.scan();
+  if (st == hal::ScanState::Failed && r.scanner->last_error() == drivers::GenicamError::Timeout) {
+    std::printf("back: first frame timed out (%s), reconnecting and scanning once more\n", r.scanner->reason());
+    ASSERT_TRUE(r.wait_connected(20000));
+    st = r.scan();
+  }
+  ASSERT_EQ(st, hal::ScanState::Ready) << r.scanner->reason();
   expect_plane(r.cloud, plane_points(r.cam_opt), 1e-3);
   EXPECT_GE(r.scanner->status().camera.opens, 2u);
 }
