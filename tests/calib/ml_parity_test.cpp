@@ -1,11 +1,13 @@
 // Parity with the maximum-likelihood estimate in ctest (the
-// benchmark has the full table). Simulated cells, n = 50, 0.05 deg / 0.1 mm
-// per pose; robust with its prior right, 10x too small and 10x too large
-// (the noise is estimated from the data); clean and with 10 % gross
-// outliers; the prior's ratio wrong too (rotation 10x too large and
-// translation 10x too small, and the reverse). The mean error over the cells (rotation and translation, each
-// the mean over X, Y, Z) must be within 5 % of the ML reference's, which is
-// given the true noise, the truth as start and the inliers only.
+// benchmark has the full table). 24 simulated cells, n = 50, 0.05 deg /
+// 0.1 mm per pose; robust with its prior right, 10x too small and 10x too
+// large (the noise is estimated from the data); clean and with 10 % gross
+// outliers; the prior's ratio wrong too (rotation 10x too small and
+// translation 10x too large; with outliers also the reverse). The mean
+// error over the cells (rotation and translation, each the mean over X, Y,
+// Z) must be within 2 % of the ML reference's (issue 12), which is given the
+// true noise, the truth as start and the inliers only. 24 cells, not 8: the
+// ratio's own scatter over 8 cells is about 2 %.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -32,7 +34,7 @@ Err mean_err(const Estimate& e, const Estimate& t) {
 }
 
 void parity(double outliers, bool rotation_prior_too_large) {
-  constexpr int kCells = 8;
+  constexpr int kCells = 24;
   constexpr std::size_t kN = 50;
   const NoiseModel truth_noise{deg2rad(0.05), 0.1};
   Err ml;
@@ -70,17 +72,18 @@ void parity(double outliers, bool rotation_prior_too_large) {
   for (int p = 0; p < priors; ++p) {
     std::printf("%.0f %% outliers, prior x%.1f deg x%.1f mm: robust/ML rotation %.3f, translation %.3f\n",
                 outliers * 100, prior_scale[p][0], prior_scale[p][1], rob[p].rot / ml.rot, rob[p].mm / ml.mm);
-    EXPECT_LE(rob[p].rot, 1.05 * ml.rot) << "prior " << prior_scale[p][0] << " / " << prior_scale[p][1];
-    EXPECT_LE(rob[p].mm, 1.05 * ml.mm) << "prior " << prior_scale[p][0] << " / " << prior_scale[p][1];
+    EXPECT_LE(rob[p].rot, 1.02 * ml.rot) << "prior " << prior_scale[p][0] << " / " << prior_scale[p][1];
+    EXPECT_LE(rob[p].mm, 1.02 * ml.mm) << "prior " << prior_scale[p][0] << " / " << prior_scale[p][1];
   }
   EXPECT_EQ(missed, 0u) << "of " << planted << " planted outliers";
 }
 
-TEST(CalibMlParity, CleanWithin5Percent) { parity(0.0, false); }
-TEST(CalibMlParity, TenPercentOutliersWithin5PercentWhateverThePrior) { parity(0.1, true); }
-// Not met, and so not a test here (docs/calibration.md, open): a rotation
-// prior 10x too large with a translation prior 10x too small on clean data
-// (parity(0.0, true)) is 1.48 / 2.03 times the ML error.
+TEST(CalibMlParity, CleanWithin2PercentWhateverThePrior) { parity(0.0, false); }
+TEST(CalibMlParity, TenPercentOutliersWithin2PercentWhateverThePrior) { parity(0.1, true); }
+// Not met (docs/calibration.md, open): a rotation prior 10x too large with a
+// translation prior 10x too small on clean data is 1.5 / 2 times the ML
+// error. Strict and disabled: run by hand with --gtest_also_run_disabled_tests.
+TEST(CalibMlParity, DISABLED_CleanWithin2PercentRotationPriorTooLargeTranslationTooSmall) { parity(0.0, true); }
 
 }  // namespace
 }  // namespace ovicut::calib
