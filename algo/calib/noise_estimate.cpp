@@ -193,9 +193,9 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
       const double q_r = q_all - q_t - q_o;
       const double share = 0.05 * red;
       const auto update = [&](double v, double q, double rk, double floor) {
-        if (!(rk > 0.5)) return v;
-        const double nv = std::max(v * q / rk, floor);
-        if (rk > share) change = std::max(change, std::abs(nv / v - 1.0));
+        if (!(rk > 1e-9 * red) || !(q >= 0)) return v;
+        const double nv = std::max(v * std::clamp(q / rk, 1e-2, 1e2), floor);
+        if (rk > share || nv > 2.0 * v) change = std::max(change, std::abs(nv / v - 1.0));
         return nv;
       };
       vr = update(vr, q_r, r_r, vr_floor);

@@ -3,7 +3,7 @@
 // 0.1 mm per pose; robust with its prior right, 10x too small and 10x too
 // large (the noise is estimated from the data); clean and with 10 % gross
 // outliers; the prior's ratio wrong too (rotation 10x too small and
-// translation 10x too large; with outliers also the reverse). The mean
+// translation 10x too large, and the reverse). The mean
 // error over the cells (rotation and translation, each the mean over X, Y,
 // Z) must be within 2 % of the ML reference's (issue 12), which is given the
 // true noise, the truth as start and the inliers only. 24 cells, not 8: the
@@ -33,7 +33,7 @@ Err mean_err(const Estimate& e, const Estimate& t) {
   return r;
 }
 
-void parity(double outliers, bool rotation_prior_too_large) {
+void parity(double outliers) {
   constexpr int kCells = 24;
   constexpr std::size_t kN = 50;
   const NoiseModel truth_noise{deg2rad(0.05), 0.1};
@@ -41,9 +41,7 @@ void parity(double outliers, bool rotation_prior_too_large) {
   constexpr int kPriors = 5;
   Err rob[kPriors];
   const double prior_scale[kPriors][2] = {{1, 1}, {0.1, 0.1}, {10, 10}, {0.1, 10}, {10, 0.1}};
-  // The last (rotation 10x too large, translation 10x too small) fails on
-  // clean data (robust/ML 1.5 / 2.0): NOT MET, run only by the disabled test.
-  const int priors = rotation_prior_too_large ? kPriors : kPriors - 1;
+  const int priors = kPriors;
   std::size_t missed = 0, planted = 0;
   for (int c = 0; c < kCells; ++c) {
     auto set = test::make_set(9100 + static_cast<std::uint64_t>(c) + (outliers > 0 ? 500 : 0), kN, 0.05, 0.1, outliers);
@@ -78,12 +76,8 @@ void parity(double outliers, bool rotation_prior_too_large) {
   EXPECT_EQ(missed, 0u) << "of " << planted << " planted outliers";
 }
 
-TEST(CalibMlParity, CleanWithin2PercentWhateverThePrior) { parity(0.0, false); }
-TEST(CalibMlParity, TenPercentOutliersWithin2PercentWhateverThePrior) { parity(0.1, true); }
-// Not met (docs/calibration.md, open): a rotation prior 10x too large with a
-// translation prior 10x too small on clean data is 1.5 / 2 times the ML
-// error. Strict and disabled: run by hand with --gtest_also_run_disabled_tests.
-TEST(CalibMlParity, DISABLED_CleanWithin2PercentRotationPriorTooLargeTranslationTooSmall) { parity(0.0, true); }
+TEST(CalibMlParity, CleanWithin2PercentWhateverThePrior) { parity(0.0); }
+TEST(CalibMlParity, TenPercentOutliersWithin2PercentWhateverThePrior) { parity(0.1); }
 
 }  // namespace
 }  // namespace ovicut::calib

@@ -67,9 +67,10 @@ void false_rejections(double prior_deg, double prior_mm) {
 TEST(CalibNoiseEstimate, FewFalseRejectionsOnCleanData) { false_rejections(0.05, 0.1); }
 TEST(CalibNoiseEstimate, FewFalseRejectionsOnCleanDataPriorTooSmall) { false_rejections(0.005, 0.01); }
 TEST(CalibNoiseEstimate, FewFalseRejectionsOnCleanDataTranslationPriorTooLarge) { false_rejections(0.005, 1.0); }
-// Not met, and so not a test here (docs/calibration.md, open): a rotation
-// prior 10x too large with a translation prior 10x too small rejects 230 of
-// 2000 clean samples (false_rejections(0.5, 0.01)).
+// The prior's ratio 100x off the other way: before the variance update let
+// a component with a small redundancy share move (it froze below 0.5), this
+// rejected 230 of 2000 clean samples.
+TEST(CalibNoiseEstimate, FewFalseRejectionsOnCleanDataRotationPriorTooLarge) { false_rejections(0.5, 0.01); }
 
 TEST(CalibModelCheck, CleanDataAreConsistent) {
   auto set = test::make_set(4400, 150, 0.05, 0.1);
