@@ -10,12 +10,31 @@ namespace ovicut::calib {
 namespace {
 
 constexpr double kChi2Dof6Median = 5.3481;
+constexpr double kDropShare = 0.05;
+constexpr double kOrientStart = 0.1;
 
-// Cholesky factors of every sample's covariance at the iteration's start
-// estimate and noise: frozen for the iteration's step, so the step's cost
-// comparison is between two points of one fixed weighted problem.
-// 147 kB of solver stack, no heap.
+// Inverse Cholesky factors W = L^-1 (L L^T = cov) of every sample's
+// covariance at the iteration's start estimate and noise: frozen for the
+// iteration's step, so the step's cost comparison is between two points of
+// one fixed weighted problem. W, not L: whitening is then a product (r_w =
+// W r, J_w = W J), and W's columns are the Y = L^-1 S of the variance
+// components. 147 kB of solver stack, no heap.
 using Factors = std::array<Mat6, kMaxSamples>;
+
+// W = L^-1 for a lower-triangular 6 x 6 L, by forward substitution (Eigen's
+// general triangular solver costs more than the whole product at this size).
+Mat6 lower_inverse(const Mat6& L) {
+  Mat6 W = Mat6::Zero();
+  for (int j = 0; j < 6; ++j) {
+    W(j, j) = 1.0 / L(j, j);
+    for (int i = j + 1; i < 6; ++i) {
+      double acc = 0;
+      for (int k = j; k < i; ++k) acc += L(i, k) * W(k, j);
+      W(i, j) = -acc / L(i, i);
+    }
+  }
+  return W;
+}
 
 // Huber loss on the whitened residual's norm sqrt(chi^2), written in chi^2:
 // quadratic up to the corner k2, linear in sqrt(chi^2) beyond.
@@ -33,8 +52,7 @@ double cost_at(SampleSpan s, const Mask& use, const Estimate& e, const Factors& 
   double cost = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (!use[i]) continue;
-    Vec6 r = sample_residual(s[i], e);
-    L[i].triangularView<Eigen::Lower>().solveInPlace(r);
+    const Vec6 r = L[i] * sample_residual(s[i], e);
     cost += huber(r.squaredNorm(), k2);
   }
   return cost;
@@ -49,13 +67,14 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
   double vt = o.prior.trans_mm * o.prior.trans_mm;
   // The orientation component starts as large as the rotation noise's share
   // of the rotation residual would be (3 s_r^2): the data move it.
-  double vo = o.prior.orient_rad > 0 ? o.prior.orient_rad * o.prior.orient_rad : (o.estimate_noise ? 3.0 * vr : 0.0);
+  double vo = o.prior.orient_rad > 0 ? o.prior.orient_rad * o.prior.orient_rad : (o.estimate_noise ? kOrientStart * 3.0 * vr : 0.0);
   // Floors far below any real noise (10^-4 of the prior): noise-free data
   // must not make a covariance singular.
   const double vr_floor = vr * 1e-8, vt_floor = vt * 1e-8;
   Factors L;
   Chi2 chi2{};
   Mask prev{};
+  bool dropped_r = false, dropped_t = false, dropped_o = false;
   double lambda = 1e-4;
   for (int it = 0; it < o.max_iterations; ++it) {
     rep.iterations = it + 1;
@@ -69,9 +88,8 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
         rep.ok = false;
         return rep;
       }
-      L[i] = llt.matrixL();
-      Vec6 r = sample_residual(s[i], e);
-      L[i].triangularView<Eigen::Lower>().solveInPlace(r);
+      L[i] = lower_inverse(llt.matrixL());
+      const Vec6 r = L[i] * sample_residual(s[i], e);
       chi2[i] = r.squaredNorm();
     }
     // 2. First iteration: the prior scaled so that the median sample has the
@@ -86,7 +104,7 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
       vo *= s2;
       const double f = std::sqrt(s2);
       for (std::size_t i = 0; i < n; ++i) {
-        L[i] *= f;
+        L[i] /= f;
         chi2[i] /= s2;
       }
     }
@@ -110,41 +128,39 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
     Vec18 g = Vec18::Zero();
     Mat18 Mo = Mat18::Zero();
     double cost = 0, q_all = 0, q_t = 0, tr_t = 0, q_o = 0, tr_o = 0;
-    Vec6 r;
-    Jac6x18 J;
+    Vec6 r, r_raw;
+    Jac6x18 J, J_raw;
     for (std::size_t i = 0; i < n; ++i) {
       if (!use[i]) continue;
-      sample_residual_jacobian(s[i], e, r, J);
-      const auto Li = L[i].triangularView<Eigen::Lower>();
-      Li.solveInPlace(r);
-      Li.solveInPlace(J);
+      sample_residual_jacobian(s[i], e, r_raw, J_raw);
+      const Mat6& Linv = L[i];
+      r.noalias() = Linv * r_raw;
+      J.noalias() = Linv.lazyProduct(J_raw);
       const double c = r.squaredNorm();
       const double w = huber_weight(c, o.huber_chi2);
       cost += huber(c, o.huber_chi2);
-      N.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose(), 1.0);
-      if (w < 1.0) D.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose(), 1.0 - w);
+      // Coefficient-wise products: at 18 x 6 the blocked GEMM behind
+      // rankUpdate spends more time packing than multiplying.
+      N.noalias() += J.transpose().lazyProduct(J);
+      if (w < 1.0) D.noalias() += (1.0 - w) * J.transpose().lazyProduct(J);
       g.noalias() += w * (J.transpose() * r);
       q_all += c;
       // A component C_k = v_k S S^T (S selecting the translation or the
       // orientation rows): with Y = L^-1 S, r^T P C_k P r = v_k |Y^T r_w|^2,
       // tr(P C_k) = v_k ||Y||^2, J^T P C_k P J = v_k U U^T, U = J_w^T Y.
-      Mat6 Linv = Mat6::Identity();
-      Li.solveInPlace(Linv);
       const auto Yt = Linv.rightCols<3>();
       q_t += 3.0 * vt * (Yt.transpose() * r).squaredNorm();
       tr_t += 3.0 * vt * Yt.squaredNorm();
-      Mt.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose() * Yt, 3.0 * vt);
+      const Eigen::Matrix<double, 18, 3> Ut = J.transpose().lazyProduct(Yt);
+      Mt.noalias() += (3.0 * vt) * Ut.lazyProduct(Ut.transpose());
       if (vo > 0) {
         const auto Yo = Linv.leftCols<3>();
         q_o += vo * (Yo.transpose() * r).squaredNorm();
         tr_o += vo * Yo.squaredNorm();
-        Mo.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose() * Yo, vo);
+        const Eigen::Matrix<double, 18, 3> Uo = J.transpose().lazyProduct(Yo);
+        Mo.noalias() += vo * Uo.lazyProduct(Uo.transpose());
       }
     }
-    N.triangularView<Eigen::StrictlyUpper>() = N.transpose();
-    D.triangularView<Eigen::StrictlyUpper>() = D.transpose();
-    Mt.triangularView<Eigen::StrictlyUpper>() = Mt.transpose();
-    Mo.triangularView<Eigen::StrictlyUpper>() = Mo.transpose();
     const Mat18 H = N - D;
 
     // 5. One Levenberg-Marquardt step on X, Y, Z with these weights.
@@ -158,7 +174,12 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
         lambda *= 10;
         continue;
       }
-      const bool tiny = d.head<9>().cwiseAbs().maxCoeff() < 1e-10 && d.tail<9>().cwiseAbs().maxCoeff() < 1e-7;
+      // Settled when the step moves the parameters by less than 1e-3 of
+      // their standard deviations (d^T H d is the step's squared length in
+      // those units): further steps change nothing that matters, while an
+      // absolute tolerance near rounding never fires once the weights move.
+      const bool tiny = d.dot(H * d) < 1e-6 ||
+                        (d.head<9>().cwiseAbs().maxCoeff() < 1e-10 && d.tail<9>().cwiseAbs().maxCoeff() < 1e-7);
       const Estimate cand = apply_step(e, d);
       const double c = cost_at(s, use, cand, L, o.huber_chi2);
       if (c <= cost) {
@@ -192,15 +213,27 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
     if (o.estimate_noise && nl.info() == Eigen::Success && Ninv.allFinite()) {
       const double q_r = q_all - q_t - q_o;
       const double share = 0.05 * red;
-      const auto update = [&](double v, double q, double rk, double floor) {
-        if (!(rk > 1e-9 * red) || !(q >= 0)) return v;
+      // A component that after the warm-up carries less than one degree of
+      // freedom of the redundancy and still shrinks is not supported by the
+      // data (its variance's relative standard deviation sqrt(2 / r_k)
+      // exceeds 1): it goes to its floor and stays there. Otherwise it would
+      // creep to zero linearly, moving the weights a little every iteration
+      // (20-50 iterations more on simulated pose noise, where s_o is 0).
+      const bool may_drop = it >= o.warmup_iterations;
+      const auto update = [&](double v, double q, double rk, double floor, bool& dropped) {
+        if (dropped || !(rk > 1e-9 * red) || !(q >= 0)) return v;
+        if (may_drop && rk < kDropShare * red && q < rk) {
+          dropped = true;
+          change = 1.0;  // the others take over its share: not converged yet
+          return floor;
+        }
         const double nv = std::max(v * std::clamp(q / rk, 1e-2, 1e2), floor);
         if (rk > share || nv > 2.0 * v) change = std::max(change, std::abs(nv / v - 1.0));
         return nv;
       };
-      vr = update(vr, q_r, r_r, vr_floor);
-      vt = update(vt, q_t, r_t, vt_floor);
-      if (vo > 0) vo = update(vo, q_o, r_o, vr_floor);
+      vr = update(vr, q_r, r_r, vr_floor, dropped_r);
+      vt = update(vt, q_t, r_t, vt_floor, dropped_t);
+      if (vo > 0) vo = update(vo, q_o, r_o, vr_floor, dropped_o);
     }
     const bool mask_stable = it > o.warmup_iterations && prev == use;
     prev = use;

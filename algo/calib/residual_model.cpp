@@ -57,7 +57,7 @@ Mat6 sample_rotation_covariance(const Sample& s, const Estimate& e) {
   G.block<3, 3>(0, 6) = K * e.Z.R.transpose();
   G.block<3, 3>(3, 0) = s.A.R * skew(uA);
   G.block<3, 3>(3, 6) = -RYC * skew(e.Z.t);
-  return G * G.transpose();
+  return G.lazyProduct(G.transpose());
 }
 
 Mat6 sample_covariance(const Sample& s, const Estimate& e, const NoiseModel& n) {
