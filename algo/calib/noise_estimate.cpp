@@ -67,7 +67,8 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
   double vt = o.prior.trans_mm * o.prior.trans_mm;
   // The orientation component starts as large as the rotation noise's share
   // of the rotation residual would be (3 s_r^2): the data move it.
-  double vo = o.prior.orient_rad > 0 ? o.prior.orient_rad * o.prior.orient_rad : (o.estimate_noise ? kOrientStart * 3.0 * vr : 0.0);
+  double vo = o.prior.orient_rad > 0 ? o.prior.orient_rad * o.prior.orient_rad
+                                     : (o.estimate_noise ? kOrientStart * 3.0 * vr : 0.0);
   // Floors far below any real noise (10^-4 of the prior): noise-free data
   // must not make a covariance singular.
   const double vr_floor = vr * 1e-8, vt_floor = vt * 1e-8;
@@ -78,9 +79,58 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
   double lambda = 1e-4;
   for (int it = 0; it < o.max_iterations; ++it) {
     rep.iterations = it + 1;
-    // 1. Factors and chi^2 of every sample (rejected ones too: they may return).
+    // Normal equations (Huber-weighted for the step, unweighted N for the
+    // variance components) and the variance-component sums, accumulated
+    // sample by sample.
+    Mat18 N = Mat18::Zero(), D = Mat18::Zero(), Mt = Mat18::Zero(), Mo = Mat18::Zero();
+    Vec18 g = Vec18::Zero();
+    double cost = 0, q_all = 0, q_t = 0, tr_t = 0, q_o = 0, tr_o = 0;
+    const auto accumulate = [&](const Mat6& Linv, const Vec6& r_raw, const Jac6x18& J_raw) {
+      const Vec6 r = Linv * r_raw;
+      Jac6x18 J;
+      J.noalias() = Linv.lazyProduct(J_raw);
+      const double c = r.squaredNorm();
+      const double w = huber_weight(c, o.huber_chi2);
+      cost += huber(c, o.huber_chi2);
+      // Coefficient-wise products: at 18 x 6 the blocked GEMM behind
+      // rankUpdate spends more time packing than multiplying.
+      N.triangularView<Eigen::Lower>() += J.transpose().lazyProduct(J);
+      if (w < 1.0) D.triangularView<Eigen::Lower>() += (1.0 - w) * J.transpose().lazyProduct(J);
+      g.noalias() += w * (J.transpose() * r);
+      q_all += c;
+      // A component C_k = v_k S S^T (S selecting the translation or the
+      // orientation rows): with Y = L^-1 S, r^T P C_k P r = v_k |Y^T r_w|^2,
+      // tr(P C_k) = v_k ||Y||^2, J^T P C_k P J = v_k U U^T, U = J_w^T Y.
+      const auto Yt = Linv.rightCols<3>();
+      q_t += 3.0 * vt * (Yt.transpose() * r).squaredNorm();
+      tr_t += 3.0 * vt * Yt.squaredNorm();
+      const Eigen::Matrix<double, 18, 3> Ut = J.transpose().lazyProduct(Yt);
+      Mt.triangularView<Eigen::Lower>() += (3.0 * vt) * Ut.lazyProduct(Ut.transpose());
+      if (vo > 0) {
+        const auto Yo = Linv.leftCols<3>();
+        q_o += vo * (Yo.transpose() * r).squaredNorm();
+        tr_o += vo * Yo.squaredNorm();
+        const Eigen::Matrix<double, 18, 3> Uo = J.transpose().lazyProduct(Yo);
+        Mo.triangularView<Eigen::Lower>() += vo * Uo.lazyProduct(Uo.transpose());
+      }
+    };
+
+    // 1. Factors and chi^2 of every sample (rejected ones too: they may
+    // return) and, after the first iteration, the inlier decision and the
+    // sums in the same pass. No rejection during the warm-up: with a prior
+    // whose ratio is wrong, a threshold before the noise estimate has moved
+    // would cut the set at the wrong place, and the variances estimated on
+    // that truncated set would confirm the cut. Gross outliers are held down
+    // by the Huber loss.
+    const bool reject = o.reject_outliers && it >= o.warmup_iterations;
+    const bool decide = it < o.mask_iterations || it == 0;
+    std::size_t m = 0;
+    Vec6 r_raw;
+    Jac6x18 J_raw;
+    Mat6 Qr;
     for (std::size_t i = 0; i < n; ++i) {
-      Mat6 cov = sample_rotation_covariance(s[i], e) * vr;
+      sample_linearise(s[i], e, r_raw, J_raw, Qr);
+      Mat6 cov = Qr * vr;
       cov.diagonal().tail<3>().array() += 3.0 * vt;
       cov.diagonal().head<3>().array() += vo;
       Eigen::LLT<Mat6> llt(cov);
@@ -89,12 +139,16 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
         return rep;
       }
       L[i] = lower_inverse(llt.matrixL());
-      const Vec6 r = L[i] * sample_residual(s[i], e);
-      chi2[i] = r.squaredNorm();
+      chi2[i] = (L[i] * r_raw).squaredNorm();
+      if (it == 0) continue;  // the median scale first (below)
+      if (decide) use[i] = !reject || chi2[i] <= o.outlier_chi2;
+      if (!use[i]) continue;
+      ++m;
+      accumulate(L[i], r_raw, J_raw);
     }
     // 2. First iteration: the prior scaled so that the median sample has the
     // median chi^2(6), whatever the prior's overall level (without noise
-    // estimation, never below the prior: the old floor).
+    // estimation, never below the prior: the old floor); then the sums.
     if (it == 0) {
       double s2 = median_of(chi2, n) / kChi2Dof6Median;
       if (!o.estimate_noise) s2 = std::max(1.0, s2);
@@ -106,61 +160,20 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
       for (std::size_t i = 0; i < n; ++i) {
         L[i] /= f;
         chi2[i] /= s2;
+        use[i] = true;
+        ++m;
+        sample_residual_jacobian(s[i], e, r_raw, J_raw);
+        accumulate(L[i], r_raw, J_raw);
       }
     }
-    // 3. Inliers under the current noise estimate.
-    std::size_t m = 0;
-    // No rejection during the warm-up: with a prior whose ratio is wrong, a
-    // threshold before the noise estimate has moved would cut the set at the
-    // wrong place, and the variances estimated on that truncated set would
-    // confirm the cut. Gross outliers are held down by the Huber loss.
-    const bool reject = o.reject_outliers && it >= o.warmup_iterations;
-    if (it < o.mask_iterations || it == 0)
-      for (std::size_t i = 0; i < n; ++i) use[i] = !reject || chi2[i] <= o.outlier_chi2;
-    for (std::size_t i = 0; i < n; ++i) m += use[i] ? 1 : 0;
     rep.inliers = m;
     rep.noise = {std::sqrt(vr), std::sqrt(vt), std::sqrt(vo)};
     if (m < kMinInliers) return rep;
+    N.triangularView<Eigen::StrictlyUpper>() = N.transpose();
+    D.triangularView<Eigen::StrictlyUpper>() = D.transpose();
+    Mt.triangularView<Eigen::StrictlyUpper>() = Mt.transpose();
+    Mo.triangularView<Eigen::StrictlyUpper>() = Mo.transpose();
 
-    // 4. Normal equations (Huber-weighted for the step, unweighted N for the
-    // variance components) and the variance-component sums.
-    Mat18 N = Mat18::Zero(), D = Mat18::Zero(), Mt = Mat18::Zero();
-    Vec18 g = Vec18::Zero();
-    Mat18 Mo = Mat18::Zero();
-    double cost = 0, q_all = 0, q_t = 0, tr_t = 0, q_o = 0, tr_o = 0;
-    Vec6 r, r_raw;
-    Jac6x18 J, J_raw;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!use[i]) continue;
-      sample_residual_jacobian(s[i], e, r_raw, J_raw);
-      const Mat6& Linv = L[i];
-      r.noalias() = Linv * r_raw;
-      J.noalias() = Linv.lazyProduct(J_raw);
-      const double c = r.squaredNorm();
-      const double w = huber_weight(c, o.huber_chi2);
-      cost += huber(c, o.huber_chi2);
-      // Coefficient-wise products: at 18 x 6 the blocked GEMM behind
-      // rankUpdate spends more time packing than multiplying.
-      N.noalias() += J.transpose().lazyProduct(J);
-      if (w < 1.0) D.noalias() += (1.0 - w) * J.transpose().lazyProduct(J);
-      g.noalias() += w * (J.transpose() * r);
-      q_all += c;
-      // A component C_k = v_k S S^T (S selecting the translation or the
-      // orientation rows): with Y = L^-1 S, r^T P C_k P r = v_k |Y^T r_w|^2,
-      // tr(P C_k) = v_k ||Y||^2, J^T P C_k P J = v_k U U^T, U = J_w^T Y.
-      const auto Yt = Linv.rightCols<3>();
-      q_t += 3.0 * vt * (Yt.transpose() * r).squaredNorm();
-      tr_t += 3.0 * vt * Yt.squaredNorm();
-      const Eigen::Matrix<double, 18, 3> Ut = J.transpose().lazyProduct(Yt);
-      Mt.noalias() += (3.0 * vt) * Ut.lazyProduct(Ut.transpose());
-      if (vo > 0) {
-        const auto Yo = Linv.leftCols<3>();
-        q_o += vo * (Yo.transpose() * r).squaredNorm();
-        tr_o += vo * Yo.squaredNorm();
-        const Eigen::Matrix<double, 18, 3> Uo = J.transpose().lazyProduct(Yo);
-        Mo.noalias() += vo * Uo.lazyProduct(Uo.transpose());
-      }
-    }
     const Mat18 H = N - D;
 
     // 5. One Levenberg-Marquardt step on X, Y, Z with these weights.

@@ -40,6 +40,43 @@ void sample_residual_jacobian(const Sample& s, const Estimate& e, Vec6& r, Jac6x
   J.block<3, 3>(3, 15) = RYC;
 }
 
+void sample_linearise(const Sample& s, const Estimate& e, Vec6& r, Jac6x18& J, Mat6& Qr) {
+  // sample_residual_jacobian and sample_rotation_covariance in one, sharing
+  // the rotations, the log and its Jacobian (the solver's inner loop).
+  const Mat3 RAX = s.A.R * e.X.R;
+  const Mat3 RXB = e.X.R * s.B.R;
+  const Mat3 RP = RAX * s.B.R;
+  const Mat3 RYC = e.Y.R * s.C.R;
+  const Mat3 RCZ = s.C.R * e.Z.R;
+  const Mat3 RQ = RYC * e.Z.R;
+  const Vec3 uA = e.X.R * s.B.t + e.X.t;
+  const Vec3 tP = s.A.R * uA + s.A.t;
+  const Vec3 uC = s.C.R * e.Z.t + s.C.t;
+  const Vec3 tQ = e.Y.R * uC + e.Y.t;
+  const Mat3 E = RP.transpose() * RQ;
+  const Vec3 th = so3_log(E);
+  r.head<3>() = th;
+  r.tail<3>() = tQ - tP;
+  const Mat3 K = jr_inv(th);
+  const Mat3 KEt = K * E.transpose();
+  J.setZero();
+  J.block<3, 3>(0, 0) = -KEt * s.B.R.transpose();
+  J.block<3, 3>(0, 3) = K * RCZ.transpose();
+  J.block<3, 3>(0, 6) = K;
+  J.block<3, 3>(3, 0) = RAX * skew(s.B.t);
+  J.block<3, 3>(3, 3) = -e.Y.R * skew(uC);
+  J.block<3, 3>(3, 9) = -s.A.R;
+  J.block<3, 3>(3, 12) = Mat3::Identity();
+  J.block<3, 3>(3, 15) = RYC;
+  Eigen::Matrix<double, 6, 9> G = Eigen::Matrix<double, 6, 9>::Zero();
+  G.block<3, 3>(0, 0) = -KEt * RXB.transpose();
+  G.block<3, 3>(0, 3) = -KEt;
+  G.block<3, 3>(0, 6) = K * e.Z.R.transpose();
+  G.block<3, 3>(3, 0) = s.A.R * skew(uA);
+  G.block<3, 3>(3, 6) = -RYC * skew(e.Z.t);
+  Qr.noalias() = G.lazyProduct(G.transpose());
+}
+
 Mat6 sample_rotation_covariance(const Sample& s, const Estimate& e) {
   const Mat3 RAX = s.A.R * e.X.R;
   const Mat3 RXB = e.X.R * s.B.R;

@@ -130,9 +130,7 @@ TEST(CalibCrossValidation, NaoBeatsPlainLeastSquaresInTranslationWhateverThePrio
 // Not met (docs/calibration.md): robust 0.7937 deg against 0.7871 deg. Kept
 // strict and disabled so that it is run by hand
 // (--gtest_also_run_disabled_tests) and enabled once it holds.
-TEST(CalibCrossValidation, DISABLED_NaoBeatsPlainLeastSquaresInRotationWhateverThePrior) {
-  run(kNao, Check::Rotation);
-}
+TEST(CalibCrossValidation, DISABLED_NaoBeatsPlainLeastSquaresInRotationWhateverThePrior) { run(kNao, Check::Rotation); }
 TEST(CalibCrossValidation, AbbIrb120BeatsPlainLeastSquaresInBothWhateverThePrior) { run(kAbb, Check::Both); }
 
 }  // namespace
