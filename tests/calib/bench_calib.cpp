@@ -126,6 +126,7 @@ void BM_RobustOutliers(benchmark::State& st) {
     *out = solve_robust(set->measured.span(), RobustOptions{});
     benchmark::DoNotOptimize(out->has_value());
   }
+  st.counters["iterations"] = (*out)->iterations;
 }
 // The prior 10x off in both directions' ratio: the noise estimation has to
 // move further (more joint iterations).

@@ -29,6 +29,26 @@ TEST(CalibSo3, JrInvIsInverseRightJacobian) {
   EXPECT_NEAR((lhs - (t + jr_inv(t) * d)).norm(), 0, 1e-11);
 }
 
+// The solver's one-pass linearisation is the three separate functions.
+TEST(CalibResidual, LinearisationMatchesTheSeparateFunctions) {
+  auto set = test::make_set(12, 12, 0.5, 1.0);
+  ASSERT_TRUE(set);
+  Vec18 off;
+  for (int k = 0; k < 18; ++k) off(k) = (k < 9 ? 0.02 : 3.0) * std::cos(1.0 + k);
+  const Estimate e = apply_step(set->truth, off);
+  for (std::size_t i = 0; i < set->measured.size(); ++i) {
+    Vec6 r, r1;
+    Jac6x18 J, J1;
+    Mat6 Q;
+    sample_linearise(set->measured[i], e, r, J, Q);
+    sample_residual_jacobian(set->measured[i], e, r1, J1);
+    EXPECT_LT((r - r1).norm(), 1e-12 * (1 + r1.norm())) << i;
+    EXPECT_LT((J - J1).norm(), 1e-12 * (1 + J1.norm())) << i;
+    const Mat6 Q1 = sample_rotation_covariance(set->measured[i], e);
+    EXPECT_LT((Q - Q1).norm(), 1e-12 * (1 + Q1.norm())) << i;
+  }
+}
+
 TEST(CalibResidual, JacobianMatchesFiniteDifferences) {
   auto set = test::make_set(11, 12, 0.5, 1.0);
   ASSERT_TRUE(set);
