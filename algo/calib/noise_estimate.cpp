@@ -240,7 +240,14 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
           change = 1.0;  // the others take over its share: not converged yet
           return floor;
         }
-        const double nv = std::max(v * std::clamp(q / rk, 1e-2, 1e2), floor);
+        // A minor component (under 20 % of the redundancy) heading for zero
+        // converges linearly and slowly: the squared ratio halves the
+        // iterations, with the same fixed point (q = r_k). Not for the major
+        // ones: when the first rejection removes the gross outliers they
+        // shrink by large factors, and squaring overshoots to a collapse.
+        const double ratio = std::clamp(q / rk, 1e-2, 1e2);
+        const bool accelerate = ratio < 1.0 && rk < 0.2 * red;
+        const double nv = std::max(v * (accelerate ? ratio * ratio : ratio), floor);
         if (rk > share || nv > 2.0 * v) change = std::max(change, std::abs(nv / v - 1.0));
         return nv;
       };
