@@ -13,7 +13,12 @@
 // where C_k is component k's part of the covariance, P its inverse, N the
 // normal matrix; the redundancy shares r_k sum to 6 n - 18. Each iteration
 // takes one Levenberg-Marquardt step on X, Y, Z (weights frozen during the
-// step) and one variance update, so both settle together.
+// step) and one variance update, so both settle together. The update moves
+// every component (a small share is no reason to freeze one whose start is
+// far too small), by at most 100x; a minor one (under 20 % of the
+// redundancy) that shrinks takes the squared ratio, and one under 5 % that
+// still shrinks after the warm-up is dropped to its floor: the same fixed
+// point in fewer iterations (docs/calibration.md, "The update in practice").
 //
 // Outliers are judged against the estimated scale: the first iteration
 // scales the prior by the median chi^2 (a 50 % breakdown start whatever the
