@@ -191,7 +191,7 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
       // their standard deviations (d^T H d is the step's squared length in
       // those units): further steps change nothing that matters, while an
       // absolute tolerance near rounding never fires once the weights move.
-      const bool tiny = d.dot(H * d) < 1e-6 ||
+      const bool tiny = d.dot(H * d) < 1e-4 ||
                         (d.head<9>().cwiseAbs().maxCoeff() < 1e-10 && d.tail<9>().cwiseAbs().maxCoeff() < 1e-7);
       const Estimate cand = apply_step(e, d);
       const double c = cost_at(s, use, cand, L, o.huber_chi2);
