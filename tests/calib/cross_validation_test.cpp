@@ -127,7 +127,7 @@ constexpr RealSet kNao{"nao_ma2018.csv", 0.3, 0.5};
 constexpr RealSet kAbb{"abb_irb120_dual_tf2.csv", 1.5, 5.0};
 
 TEST(CalibCrossValidation, NaoBeatsPlainLeastSquaresInTranslationWhateverThePrior) { run(kNao, Check::Translation); }
-// Not met (docs/calibration.md): robust 0.7937 deg against 0.7871 deg. Kept
+// Not met (docs/calibration.md): robust 0.7934 deg against 0.7871 deg. Kept
 // strict and disabled so that it is run by hand
 // (--gtest_also_run_disabled_tests) and enabled once it holds.
 TEST(CalibCrossValidation, DISABLED_NaoBeatsPlainLeastSquaresInRotationWhateverThePrior) { run(kNao, Check::Rotation); }
