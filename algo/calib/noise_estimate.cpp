@@ -10,12 +10,31 @@ namespace ovicut::calib {
 namespace {
 
 constexpr double kChi2Dof6Median = 5.3481;
+constexpr double kDropShare = 0.05;
+constexpr double kOrientStart = 0.1;
 
-// Cholesky factors of every sample's covariance at the iteration's start
-// estimate and noise: frozen for the iteration's step, so the step's cost
-// comparison is between two points of one fixed weighted problem.
-// 147 kB of solver stack, no heap.
+// Inverse Cholesky factors W = L^-1 (L L^T = cov) of every sample's
+// covariance at the iteration's start estimate and noise: frozen for the
+// iteration's step, so the step's cost comparison is between two points of
+// one fixed weighted problem. W, not L: whitening is then a product (r_w =
+// W r, J_w = W J), and W's columns are the Y = L^-1 S of the variance
+// components. 147 kB of solver stack, no heap.
 using Factors = std::array<Mat6, kMaxSamples>;
+
+// W = L^-1 for a lower-triangular 6 x 6 L, by forward substitution (Eigen's
+// general triangular solver costs more than the whole product at this size).
+Mat6 lower_inverse(const Mat6& L) {
+  Mat6 W = Mat6::Zero();
+  for (int j = 0; j < 6; ++j) {
+    W(j, j) = 1.0 / L(j, j);
+    for (int i = j + 1; i < 6; ++i) {
+      double acc = 0;
+      for (int k = j; k < i; ++k) acc += L(i, k) * W(k, j);
+      W(i, j) = -acc / L(i, i);
+    }
+  }
+  return W;
+}
 
 // Huber loss on the whitened residual's norm sqrt(chi^2), written in chi^2:
 // quadratic up to the corner k2, linear in sqrt(chi^2) beyond.
@@ -33,8 +52,7 @@ double cost_at(SampleSpan s, const Mask& use, const Estimate& e, const Factors& 
   double cost = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (!use[i]) continue;
-    Vec6 r = sample_residual(s[i], e);
-    L[i].triangularView<Eigen::Lower>().solveInPlace(r);
+    const Vec6 r = L[i] * sample_residual(s[i], e);
     cost += huber(r.squaredNorm(), k2);
   }
   return cost;
@@ -49,19 +67,70 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
   double vt = o.prior.trans_mm * o.prior.trans_mm;
   // The orientation component starts as large as the rotation noise's share
   // of the rotation residual would be (3 s_r^2): the data move it.
-  double vo = o.prior.orient_rad > 0 ? o.prior.orient_rad * o.prior.orient_rad : (o.estimate_noise ? 3.0 * vr : 0.0);
+  double vo = o.prior.orient_rad > 0 ? o.prior.orient_rad * o.prior.orient_rad
+                                     : (o.estimate_noise ? kOrientStart * 3.0 * vr : 0.0);
   // Floors far below any real noise (10^-4 of the prior): noise-free data
   // must not make a covariance singular.
   const double vr_floor = vr * 1e-8, vt_floor = vt * 1e-8;
   Factors L;
   Chi2 chi2{};
   Mask prev{};
+  bool dropped_r = false, dropped_t = false, dropped_o = false;
   double lambda = 1e-4;
   for (int it = 0; it < o.max_iterations; ++it) {
     rep.iterations = it + 1;
-    // 1. Factors and chi^2 of every sample (rejected ones too: they may return).
+    // Normal equations (Huber-weighted for the step, unweighted N for the
+    // variance components) and the variance-component sums, accumulated
+    // sample by sample.
+    Mat18 N = Mat18::Zero(), D = Mat18::Zero(), Mt = Mat18::Zero(), Mo = Mat18::Zero();
+    Vec18 g = Vec18::Zero();
+    double cost = 0, q_all = 0, q_t = 0, tr_t = 0, q_o = 0, tr_o = 0;
+    const auto accumulate = [&](const Mat6& Linv, const Vec6& r_raw, const Jac6x18& J_raw) {
+      const Vec6 r = Linv * r_raw;
+      Jac6x18 J;
+      J.noalias() = Linv.lazyProduct(J_raw);
+      const double c = r.squaredNorm();
+      const double w = huber_weight(c, o.huber_chi2);
+      cost += huber(c, o.huber_chi2);
+      // Coefficient-wise products: at 18 x 6 the blocked GEMM behind
+      // rankUpdate spends more time packing than multiplying.
+      N.triangularView<Eigen::Lower>() += J.transpose().lazyProduct(J);
+      if (w < 1.0) D.triangularView<Eigen::Lower>() += (1.0 - w) * J.transpose().lazyProduct(J);
+      g.noalias() += w * (J.transpose() * r);
+      q_all += c;
+      // A component C_k = v_k S S^T (S selecting the translation or the
+      // orientation rows): with Y = L^-1 S, r^T P C_k P r = v_k |Y^T r_w|^2,
+      // tr(P C_k) = v_k ||Y||^2, J^T P C_k P J = v_k U U^T, U = J_w^T Y.
+      const auto Yt = Linv.rightCols<3>();
+      q_t += 3.0 * vt * (Yt.transpose() * r).squaredNorm();
+      tr_t += 3.0 * vt * Yt.squaredNorm();
+      const Eigen::Matrix<double, 18, 3> Ut = J.transpose().lazyProduct(Yt);
+      Mt.triangularView<Eigen::Lower>() += (3.0 * vt) * Ut.lazyProduct(Ut.transpose());
+      if (vo > 0) {
+        const auto Yo = Linv.leftCols<3>();
+        q_o += vo * (Yo.transpose() * r).squaredNorm();
+        tr_o += vo * Yo.squaredNorm();
+        const Eigen::Matrix<double, 18, 3> Uo = J.transpose().lazyProduct(Yo);
+        Mo.triangularView<Eigen::Lower>() += vo * Uo.lazyProduct(Uo.transpose());
+      }
+    };
+
+    // 1. Factors and chi^2 of every sample (rejected ones too: they may
+    // return) and, after the first iteration, the inlier decision and the
+    // sums in the same pass. No rejection during the warm-up: with a prior
+    // whose ratio is wrong, a threshold before the noise estimate has moved
+    // would cut the set at the wrong place, and the variances estimated on
+    // that truncated set would confirm the cut. Gross outliers are held down
+    // by the Huber loss.
+    const bool reject = o.reject_outliers && it >= o.warmup_iterations;
+    const bool decide = it < o.mask_iterations || it == 0;
+    std::size_t m = 0;
+    Vec6 r_raw;
+    Jac6x18 J_raw;
+    Mat6 Qr;
     for (std::size_t i = 0; i < n; ++i) {
-      Mat6 cov = sample_rotation_covariance(s[i], e) * vr;
+      sample_linearise(s[i], e, r_raw, J_raw, Qr);
+      Mat6 cov = Qr * vr;
       cov.diagonal().tail<3>().array() += 3.0 * vt;
       cov.diagonal().head<3>().array() += vo;
       Eigen::LLT<Mat6> llt(cov);
@@ -69,14 +138,17 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
         rep.ok = false;
         return rep;
       }
-      L[i] = llt.matrixL();
-      Vec6 r = sample_residual(s[i], e);
-      L[i].triangularView<Eigen::Lower>().solveInPlace(r);
-      chi2[i] = r.squaredNorm();
+      L[i] = lower_inverse(llt.matrixL());
+      chi2[i] = (L[i] * r_raw).squaredNorm();
+      if (it == 0) continue;  // the median scale first (below)
+      if (decide) use[i] = !reject || chi2[i] <= o.outlier_chi2;
+      if (!use[i]) continue;
+      ++m;
+      accumulate(L[i], r_raw, J_raw);
     }
     // 2. First iteration: the prior scaled so that the median sample has the
     // median chi^2(6), whatever the prior's overall level (without noise
-    // estimation, never below the prior: the old floor).
+    // estimation, never below the prior: the old floor); then the sums.
     if (it == 0) {
       double s2 = median_of(chi2, n) / kChi2Dof6Median;
       if (!o.estimate_noise) s2 = std::max(1.0, s2);
@@ -86,65 +158,22 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
       vo *= s2;
       const double f = std::sqrt(s2);
       for (std::size_t i = 0; i < n; ++i) {
-        L[i] *= f;
+        L[i] /= f;
         chi2[i] /= s2;
+        use[i] = true;
+        ++m;
+        sample_residual_jacobian(s[i], e, r_raw, J_raw);
+        accumulate(L[i], r_raw, J_raw);
       }
     }
-    // 3. Inliers under the current noise estimate.
-    std::size_t m = 0;
-    // No rejection during the warm-up: with a prior whose ratio is wrong, a
-    // threshold before the noise estimate has moved would cut the set at the
-    // wrong place, and the variances estimated on that truncated set would
-    // confirm the cut. Gross outliers are held down by the Huber loss.
-    const bool reject = o.reject_outliers && it >= o.warmup_iterations;
-    if (it < o.mask_iterations || it == 0)
-      for (std::size_t i = 0; i < n; ++i) use[i] = !reject || chi2[i] <= o.outlier_chi2;
-    for (std::size_t i = 0; i < n; ++i) m += use[i] ? 1 : 0;
     rep.inliers = m;
     rep.noise = {std::sqrt(vr), std::sqrt(vt), std::sqrt(vo)};
     if (m < kMinInliers) return rep;
-
-    // 4. Normal equations (Huber-weighted for the step, unweighted N for the
-    // variance components) and the variance-component sums.
-    Mat18 N = Mat18::Zero(), D = Mat18::Zero(), Mt = Mat18::Zero();
-    Vec18 g = Vec18::Zero();
-    Mat18 Mo = Mat18::Zero();
-    double cost = 0, q_all = 0, q_t = 0, tr_t = 0, q_o = 0, tr_o = 0;
-    Vec6 r;
-    Jac6x18 J;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!use[i]) continue;
-      sample_residual_jacobian(s[i], e, r, J);
-      const auto Li = L[i].triangularView<Eigen::Lower>();
-      Li.solveInPlace(r);
-      Li.solveInPlace(J);
-      const double c = r.squaredNorm();
-      const double w = huber_weight(c, o.huber_chi2);
-      cost += huber(c, o.huber_chi2);
-      N.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose(), 1.0);
-      if (w < 1.0) D.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose(), 1.0 - w);
-      g.noalias() += w * (J.transpose() * r);
-      q_all += c;
-      // A component C_k = v_k S S^T (S selecting the translation or the
-      // orientation rows): with Y = L^-1 S, r^T P C_k P r = v_k |Y^T r_w|^2,
-      // tr(P C_k) = v_k ||Y||^2, J^T P C_k P J = v_k U U^T, U = J_w^T Y.
-      Mat6 Linv = Mat6::Identity();
-      Li.solveInPlace(Linv);
-      const auto Yt = Linv.rightCols<3>();
-      q_t += 3.0 * vt * (Yt.transpose() * r).squaredNorm();
-      tr_t += 3.0 * vt * Yt.squaredNorm();
-      Mt.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose() * Yt, 3.0 * vt);
-      if (vo > 0) {
-        const auto Yo = Linv.leftCols<3>();
-        q_o += vo * (Yo.transpose() * r).squaredNorm();
-        tr_o += vo * Yo.squaredNorm();
-        Mo.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose() * Yo, vo);
-      }
-    }
     N.triangularView<Eigen::StrictlyUpper>() = N.transpose();
     D.triangularView<Eigen::StrictlyUpper>() = D.transpose();
     Mt.triangularView<Eigen::StrictlyUpper>() = Mt.transpose();
     Mo.triangularView<Eigen::StrictlyUpper>() = Mo.transpose();
+
     const Mat18 H = N - D;
 
     // 5. One Levenberg-Marquardt step on X, Y, Z with these weights.
@@ -158,7 +187,12 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
         lambda *= 10;
         continue;
       }
-      const bool tiny = d.head<9>().cwiseAbs().maxCoeff() < 1e-10 && d.tail<9>().cwiseAbs().maxCoeff() < 1e-7;
+      // Settled when the step moves the parameters by less than 1e-3 of
+      // their standard deviations (d^T H d is the step's squared length in
+      // those units): further steps change nothing that matters, while an
+      // absolute tolerance near rounding never fires once the weights move.
+      const bool tiny = d.dot(H * d) < 1e-4 ||
+                        (d.head<9>().cwiseAbs().maxCoeff() < 1e-10 && d.tail<9>().cwiseAbs().maxCoeff() < 1e-7);
       const Estimate cand = apply_step(e, d);
       const double c = cost_at(s, use, cand, L, o.huber_chi2);
       if (c <= cost) {
@@ -192,15 +226,34 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
     if (o.estimate_noise && nl.info() == Eigen::Success && Ninv.allFinite()) {
       const double q_r = q_all - q_t - q_o;
       const double share = 0.05 * red;
-      const auto update = [&](double v, double q, double rk, double floor) {
-        if (!(rk > 0.5)) return v;
-        const double nv = std::max(v * q / rk, floor);
-        if (rk > share) change = std::max(change, std::abs(nv / v - 1.0));
+      // A component that after the warm-up carries less than one degree of
+      // freedom of the redundancy and still shrinks is not supported by the
+      // data (its variance's relative standard deviation sqrt(2 / r_k)
+      // exceeds 1): it goes to its floor and stays there. Otherwise it would
+      // creep to zero linearly, moving the weights a little every iteration
+      // (20-50 iterations more on simulated pose noise, where s_o is 0).
+      const bool may_drop = it >= o.warmup_iterations;
+      const auto update = [&](double v, double q, double rk, double floor, bool& dropped) {
+        if (dropped || !(rk > 1e-9 * red) || !(q >= 0)) return v;
+        if (may_drop && rk < kDropShare * red && q < rk) {
+          dropped = true;
+          change = 1.0;  // the others take over its share: not converged yet
+          return floor;
+        }
+        // A minor component (under 20 % of the redundancy) heading for zero
+        // converges linearly and slowly: the squared ratio halves the
+        // iterations, with the same fixed point (q = r_k). Not for the major
+        // ones: when the first rejection removes the gross outliers they
+        // shrink by large factors, and squaring overshoots to a collapse.
+        const double ratio = std::clamp(q / rk, 1e-2, 1e2);
+        const bool accelerate = ratio < 1.0 && rk < 0.2 * red;
+        const double nv = std::max(v * (accelerate ? ratio * ratio : ratio), floor);
+        if (rk > share || nv > 2.0 * v) change = std::max(change, std::abs(nv / v - 1.0));
         return nv;
       };
-      vr = update(vr, q_r, r_r, vr_floor);
-      vt = update(vt, q_t, r_t, vt_floor);
-      if (vo > 0) vo = update(vo, q_o, r_o, vr_floor);
+      vr = update(vr, q_r, r_r, vr_floor, dropped_r);
+      vt = update(vt, q_t, r_t, vt_floor, dropped_t);
+      if (vo > 0) vo = update(vo, q_o, r_o, vr_floor, dropped_o);
     }
     const bool mask_stable = it > o.warmup_iterations && prev == use;
     prev = use;
