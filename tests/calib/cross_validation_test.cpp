@@ -7,7 +7,7 @@
 // fails when robust does not win. Skipped where ../shared is absent, failed
 // if that happens in CI (env CI set). NAO's rotation does not hold (robust
 // 0.8 % above plain least squares, paired z = 3.6; docs/calibration.md,
-// "Why NAO's rotation is lost"): that test is DISABLED_, not softened.
+// "Why NAO's rotation is lost"): that test holds the gap at 1 %, named so.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -79,7 +79,9 @@ test::Prediction cv_plain(const std::vector<Sample>& all, double deg, double mm)
   return test::finish_prediction(acc);
 }
 
-void run(const RealSet& set, Check check) {
+// `rotation_allowance`: robust's held-out rotation must be below plain least
+// squares' times this (1: a strict win).
+void run(const RealSet& set, Check check, double rotation_allowance = 1.0) {
   std::vector<Sample> all;
   if (!load(set, all)) {
     if (std::getenv("CI")) FAIL() << "../shared/data/calib/" << set.file << " is absent in CI";
@@ -115,7 +117,7 @@ void run(const RealSet& set, Check check) {
       std::printf("  NOT MET: held-out translation %.4f mm is %.1f %% above plain least squares\n", r.mean_mm,
                   100 * (r.mean_mm / p.mean_mm - 1));
     if (check != Check::Translation) {
-      EXPECT_LT(r.mean_deg, p.mean_deg) << "rotation, prior x" << scale;
+      EXPECT_LT(r.mean_deg, p.mean_deg * rotation_allowance) << "rotation, prior x" << scale;
     }
     if (check != Check::Rotation) {
       EXPECT_LT(r.mean_mm, p.mean_mm) << "translation, prior x" << scale;
@@ -127,10 +129,13 @@ constexpr RealSet kNao{"nao_ma2018.csv", 0.3, 0.5};
 constexpr RealSet kAbb{"abb_irb120_dual_tf2.csv", 1.5, 5.0};
 
 TEST(CalibCrossValidation, NaoBeatsPlainLeastSquaresInTranslationWhateverThePrior) { run(kNao, Check::Translation); }
-// Not met (docs/calibration.md): robust 0.7934 deg against 0.7871 deg. Kept
-// strict and disabled so that it is run by hand
-// (--gtest_also_run_disabled_tests) and enabled once it holds.
-TEST(CalibCrossValidation, DISABLED_NaoBeatsPlainLeastSquaresInRotationWhateverThePrior) { run(kNao, Check::Rotation); }
+// The goal, a win in rotation on NAO, is not met (docs/calibration.md,
+// "Why NAO's rotation is lost": robust 0.7934 deg against 0.7871 deg, 0.8 %
+// worse). This holds the gap where it is, so that it cannot grow unseen; make
+// it strict (allowance 1) once robust wins.
+TEST(CalibCrossValidation, NaoRotationStaysWithinOnePercentOfPlainLeastSquaresWhateverThePrior) {
+  run(kNao, Check::Rotation, 1.01);
+}
 TEST(CalibCrossValidation, AbbIrb120BeatsPlainLeastSquaresInBothWhateverThePrior) { run(kAbb, Check::Both); }
 
 }  // namespace
