@@ -15,86 +15,75 @@ Vec6 sample_residual(const Sample& s, const Estimate& e) {
   return r;
 }
 
-void sample_residual_jacobian(const Sample& s, const Estimate& e, Vec6& r, Jac6x18& J) {
-  const Mat3 RAX = s.A.R * e.X.R;
-  const Mat3 RP = RAX * s.B.R;
-  const Mat3 RYC = e.Y.R * s.C.R;
-  const Mat3 RCZ = s.C.R * e.Z.R;
-  const Mat3 RQ = RYC * e.Z.R;
-  const Vec3 tP = RAX * s.B.t + s.A.R * e.X.t + s.A.t;
-  const Vec3 uC = s.C.R * e.Z.t + s.C.t;
-  const Vec3 tQ = e.Y.R * uC + e.Y.t;
-  const Mat3 E = RP.transpose() * RQ;
-  const Vec3 th = so3_log(E);
-  r.head<3>() = th;
-  r.tail<3>() = tQ - tP;
-  const Mat3 K = jr_inv(th);
+namespace {
+
+// The rotations, lever arms and rotation residual of one sample at an
+// estimate, shared by the residual's Jacobian and its rotation covariance.
+struct Chain {
+  Mat3 RAX, RXB, RYC, RCZ, E, K, KEt;
+  Vec3 uA, uC, tP, tQ, th;
+};
+
+Chain chain_of(const Sample& s, const Estimate& e) {
+  Chain c;
+  c.RAX = s.A.R * e.X.R;
+  c.RXB = e.X.R * s.B.R;
+  c.RYC = e.Y.R * s.C.R;
+  c.RCZ = s.C.R * e.Z.R;
+  const Mat3 RP = c.RAX * s.B.R;
+  const Mat3 RQ = c.RYC * e.Z.R;
+  c.uA = e.X.R * s.B.t + e.X.t;
+  c.tP = s.A.R * c.uA + s.A.t;
+  c.uC = s.C.R * e.Z.t + s.C.t;
+  c.tQ = e.Y.R * c.uC + e.Y.t;
+  c.E = RP.transpose() * RQ;
+  c.th = so3_log(c.E);
+  c.K = jr_inv(c.th);
+  c.KEt = c.K * c.E.transpose();
+  return c;
+}
+
+void residual_and_jacobian(const Sample& s, const Estimate& e, const Chain& c, Vec6& r, Jac6x18& J) {
+  r.head<3>() = c.th;
+  r.tail<3>() = c.tQ - c.tP;
   J.setZero();
-  J.block<3, 3>(0, 0) = -K * E.transpose() * s.B.R.transpose();
-  J.block<3, 3>(0, 3) = K * RCZ.transpose();
-  J.block<3, 3>(0, 6) = K;
-  J.block<3, 3>(3, 0) = RAX * skew(s.B.t);
-  J.block<3, 3>(3, 3) = -e.Y.R * skew(uC);
+  J.block<3, 3>(0, 0) = -c.KEt * s.B.R.transpose();
+  J.block<3, 3>(0, 3) = c.K * c.RCZ.transpose();
+  J.block<3, 3>(0, 6) = c.K;
+  J.block<3, 3>(3, 0) = c.RAX * skew(s.B.t);
+  J.block<3, 3>(3, 3) = -e.Y.R * skew(c.uC);
   J.block<3, 3>(3, 9) = -s.A.R;
   J.block<3, 3>(3, 12) = Mat3::Identity();
-  J.block<3, 3>(3, 15) = RYC;
+  J.block<3, 3>(3, 15) = c.RYC;
+}
+
+// Noise map G restricted to the rotation noise (6 x 9: columns w_A, w_B,
+// w_C), and Q_r = G G^T.
+Mat6 rotation_covariance(const Sample& s, const Estimate& e, const Chain& c) {
+  Eigen::Matrix<double, 6, 9> G = Eigen::Matrix<double, 6, 9>::Zero();
+  G.block<3, 3>(0, 0) = -c.KEt * c.RXB.transpose();
+  G.block<3, 3>(0, 3) = -c.KEt;
+  G.block<3, 3>(0, 6) = c.K * e.Z.R.transpose();
+  G.block<3, 3>(3, 0) = s.A.R * skew(c.uA);
+  G.block<3, 3>(3, 6) = -c.RYC * skew(e.Z.t);
+  return G.lazyProduct(G.transpose());
+}
+
+}  // namespace
+
+void sample_residual_jacobian(const Sample& s, const Estimate& e, Vec6& r, Jac6x18& J) {
+  residual_and_jacobian(s, e, chain_of(s, e), r, J);
 }
 
 void sample_linearise(const Sample& s, const Estimate& e, Vec6& r, Jac6x18& J, Mat6& Qr) {
-  // sample_residual_jacobian and sample_rotation_covariance in one, sharing
-  // the rotations, the log and its Jacobian (the solver's inner loop).
-  const Mat3 RAX = s.A.R * e.X.R;
-  const Mat3 RXB = e.X.R * s.B.R;
-  const Mat3 RP = RAX * s.B.R;
-  const Mat3 RYC = e.Y.R * s.C.R;
-  const Mat3 RCZ = s.C.R * e.Z.R;
-  const Mat3 RQ = RYC * e.Z.R;
-  const Vec3 uA = e.X.R * s.B.t + e.X.t;
-  const Vec3 tP = s.A.R * uA + s.A.t;
-  const Vec3 uC = s.C.R * e.Z.t + s.C.t;
-  const Vec3 tQ = e.Y.R * uC + e.Y.t;
-  const Mat3 E = RP.transpose() * RQ;
-  const Vec3 th = so3_log(E);
-  r.head<3>() = th;
-  r.tail<3>() = tQ - tP;
-  const Mat3 K = jr_inv(th);
-  const Mat3 KEt = K * E.transpose();
-  J.setZero();
-  J.block<3, 3>(0, 0) = -KEt * s.B.R.transpose();
-  J.block<3, 3>(0, 3) = K * RCZ.transpose();
-  J.block<3, 3>(0, 6) = K;
-  J.block<3, 3>(3, 0) = RAX * skew(s.B.t);
-  J.block<3, 3>(3, 3) = -e.Y.R * skew(uC);
-  J.block<3, 3>(3, 9) = -s.A.R;
-  J.block<3, 3>(3, 12) = Mat3::Identity();
-  J.block<3, 3>(3, 15) = RYC;
-  Eigen::Matrix<double, 6, 9> G = Eigen::Matrix<double, 6, 9>::Zero();
-  G.block<3, 3>(0, 0) = -KEt * RXB.transpose();
-  G.block<3, 3>(0, 3) = -KEt;
-  G.block<3, 3>(0, 6) = K * e.Z.R.transpose();
-  G.block<3, 3>(3, 0) = s.A.R * skew(uA);
-  G.block<3, 3>(3, 6) = -RYC * skew(e.Z.t);
-  Qr.noalias() = G.lazyProduct(G.transpose());
+  // One chain for both (the solver's inner loop).
+  const Chain c = chain_of(s, e);
+  residual_and_jacobian(s, e, c, r, J);
+  Qr = rotation_covariance(s, e, c);
 }
 
 Mat6 sample_rotation_covariance(const Sample& s, const Estimate& e) {
-  const Mat3 RAX = s.A.R * e.X.R;
-  const Mat3 RXB = e.X.R * s.B.R;
-  const Mat3 RP = RAX * s.B.R;
-  const Mat3 RYC = e.Y.R * s.C.R;
-  const Mat3 RQ = RYC * e.Z.R;
-  const Mat3 E = RP.transpose() * RQ;
-  const Mat3 K = jr_inv(so3_log(E));
-  const Vec3 uA = e.X.R * s.B.t + e.X.t;
-  // Noise map G restricted to the rotation noise (6 x 9): columns w_A, w_B, w_C.
-  Eigen::Matrix<double, 6, 9> G = Eigen::Matrix<double, 6, 9>::Zero();
-  const Mat3 KEt = K * E.transpose();
-  G.block<3, 3>(0, 0) = -KEt * RXB.transpose();
-  G.block<3, 3>(0, 3) = -KEt;
-  G.block<3, 3>(0, 6) = K * e.Z.R.transpose();
-  G.block<3, 3>(3, 0) = s.A.R * skew(uA);
-  G.block<3, 3>(3, 6) = -RYC * skew(e.Z.t);
-  return G.lazyProduct(G.transpose());
+  return rotation_covariance(s, e, chain_of(s, e));
 }
 
 Mat6 sample_covariance(const Sample& s, const Estimate& e, const NoiseModel& n) {
