@@ -180,7 +180,9 @@ void GenicamScanner::step_armed(hal::Nanos now) {
       return;
     }
     finish(from_fault(f), camera_.detail());
-    if (f == hal::CameraFault::Lost) close_and_back_off(now);
+    // Lost: the session is gone. Incomplete 1 + frame_retries times in a
+    // row: the stream, not the odd packet, is at fault; a new one is opened.
+    if (f == hal::CameraFault::Lost || f == hal::CameraFault::Incomplete) close_and_back_off(now);
     return;
   }
   if (got) {

@@ -144,7 +144,9 @@ TEST(GenicamLoopback, IncompleteFrameFailsAndCountsMissingPackets) {
   EXPECT_EQ(st.retried_frames - before.retried_frames, 2u);
   EXPECT_EQ(r.camera->frames() - frames_before, 3u);
   r.camera->set_lost_packet_ratio(0.0);
-  EXPECT_EQ(r.scan(), hal::ScanState::Ready) << r.scanner->reason();  // the camera was kept
+  ASSERT_TRUE(r.wait_connected(5000));  // closed after the last incomplete frame, reopened by itself
+  EXPECT_EQ(r.scan(), hal::ScanState::Ready) << r.scanner->reason();
+  EXPECT_EQ(r.scanner->status().camera.opens, 2u);
 }
 
 TEST(GenicamLoopback, CameraStoppingMidScanAndComingBack) {
@@ -184,15 +186,16 @@ TEST(GenicamLoopback, CameraStoppingMidScanAndComingBack) {
       "back: connected after %lld ms\n",
       static_cast<long long>(
           std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t2).count()));
-  // An incomplete first frame of the fresh camera (seen under heavy load:
-  // ArvBufferStatus CLEARED, a frame whose first packet Aravis could not
-  // size) is the driver's to retry (frame_retries). A first frame that does
-  // not arrive within the 800 ms timeout at all (seen once, in a gate run
-  // beside two compiling sessions) closes and reopens the camera as any
-  // frame timeout does; the scan after that must succeed.
+  // The first scan of the camera that came back has failed in gate runs
+  // under load: three frames in a row refused by the stream (ArvBufferStatus
+  // CLEARED: a frame whose first packet Aravis could not size; not
+  // understood, docs/decisions.md), or no frame within the 800 ms timeout.
+  // Either way the driver closes the camera and opens a new stream, and the
+  // scan after that must succeed.
   hal::ScanState st = r.scan();
-  if (st == hal::ScanState::Failed && r.scanner->last_error() == drivers::GenicamError::Timeout) {
-    std::printf("back: first frame timed out (%s), reconnecting and scanning once more\n", r.scanner->reason());
+  if (st == hal::ScanState::Failed && (r.scanner->last_error() == drivers::GenicamError::Timeout ||
+                                       r.scanner->last_error() == drivers::GenicamError::Incomplete)) {
+    std::printf("back: first scan failed (%s), reconnecting and scanning once more\n", r.scanner->reason());
     ASSERT_TRUE(r.wait_connected(20000));
     st = r.scan();
   }

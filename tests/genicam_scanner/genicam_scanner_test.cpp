@@ -176,7 +176,7 @@ TEST(GenicamScanner, ASlowOpenDoesNotEatTheFramesTimeout) {
   EXPECT_EQ(m.s->last_error(), drivers::GenicamError::Timeout);
 }
 
-TEST(GenicamScanner, IncompleteFrameFailsAfterItsRetriesAndKeepsTheCamera) {
+TEST(GenicamScanner, IncompleteFrameFailsAfterItsRetriesAndReopensTheCamera) {
   Machine m;
   m.run_ms(1);
   m.cam.frame_fault = hal::CameraFault::Incomplete;
@@ -186,8 +186,16 @@ TEST(GenicamScanner, IncompleteFrameFailsAfterItsRetriesAndKeepsTheCamera) {
   EXPECT_NE(std::string(m.s->reason()).find("missing packets"), std::string::npos) << m.s->reason();
   EXPECT_EQ(m.cam.triggers, 1 + m.opt.frame_retries);
   EXPECT_EQ(m.s->status().retried_frames, static_cast<std::uint64_t>(m.opt.frame_retries));
-  EXPECT_EQ(m.cam.closes, 0);
+  // Three incomplete frames in a row: the stream is suspect, a new one is opened.
+  EXPECT_EQ(m.cam.closes, 1);
+  EXPECT_FALSE(m.s->connected());
+  m.s->acknowledge();
+  m.cam.frame_fault = hal::CameraFault::None;
+  m.run_ms(150);  // the first reconnection delay (100 ms)
   EXPECT_TRUE(m.s->connected());
+  EXPECT_EQ(m.cam.opens, 2);
+  ASSERT_TRUE(m.s->trigger(m.cloud));
+  EXPECT_EQ(m.finish(), hal::ScanState::Ready);
 }
 
 TEST(GenicamScanner, IncompleteFramesWithinTheRetriesGiveTheScan) {
