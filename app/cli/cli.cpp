@@ -108,6 +108,18 @@ int run(int argc, char** argv) {
   c_cam->add_option("--pixel-format", cam.pixel_format, "Coord3D_ABC32f or Coord3D_C16 until a client sets it");
   c_cam->add_option("--pose", cam.pose, "render from this scan pose (1-based)");
 
+  DesignScanOptions ds;
+  CLI::App* c_ds = add_command(app, "design-scan",
+                               "choose the fewest scan poses that cover what the plan needs (simulated carcasses)",
+                               config_path);
+  c_ds->add_option("--out", ds.out, "write the [[scan.poses]] tables here (TOML)")->required()->type_name("FILE");
+  c_ds->add_option("--carcasses-per-family", ds.per_family, "envelope carcasses per shape family (1..12)")
+      ->capture_default_str();
+  c_ds->add_option("--max-spacing-mm", ds.max_spacing_mm, "largest point spacing on the surface a view counts at")
+      ->capture_default_str();
+  c_ds->add_option("--landmark-views", ds.landmark_views, "poses that must see each landmark region (1..4)")
+      ->capture_default_str();
+
   CtlOptions ctl;
   CLI::App* c_ctl = add_command(app, "ctl", "send a command to the running controller", config_path);
   c_ctl
@@ -140,6 +152,7 @@ int run(int argc, char** argv) {
     if (c_run->parsed()) return run_run(load_config(config_path, true, "run"), run_opts);
     if (c_vt->parsed()) return run_sim_valve_terminal(load_config(config_path, false, "sim-valve-terminal"), vt);
     if (c_cam->parsed()) return run_sim_camera(load_config(config_path, false, "sim-camera"), cam);
+    if (c_ds->parsed()) return run_design_scan(load_config(config_path, false, "design-scan"), ds);
     if (c_ctl->parsed()) {
       bool known = false;
       for (const auto& k : kCtlCommands) {

@@ -63,6 +63,14 @@ struct SimCameraOptions {
 };
 int run_sim_camera(const config::CellConfig& cfg, const SimCameraOptions& o);
 
+struct DesignScanOptions {
+  std::string out;              // the [[scan.poses]] tables (TOML)
+  int per_family = 6;           // envelope carcasses per shape family
+  double max_spacing_mm = 4.0;  // the planner's density: largest point spacing on the surface
+  int landmark_views = 2;       // poses that must see each landmark region
+};
+int run_design_scan(const config::CellConfig& cfg, const DesignScanOptions& o);
+
 struct CtlOptions {
   std::string command;  // Reset, Start, Stop, Hold, Unhold, Suspend, Unsuspend, Abort, Clear
 };
