@@ -36,6 +36,14 @@ int run_design_scan(const config::CellConfig& cfg, const DesignScanOptions& o) {
     std::fprintf(stderr, "design-scan: --landmark-views: %d is outside 1..4\n", o.landmark_views);
     return kExitBadInput;
   }
+  if (o.min_gain < 1 || o.min_gain > 100000) {
+    std::fprintf(stderr, "design-scan: --min-gain: %d is outside 1..100000\n", o.min_gain);
+    return kExitBadInput;
+  }
+  if (o.tip_views < 1 || o.tip_views > 4) {
+    std::fprintf(stderr, "design-scan: --tip-views: %d is outside 1..4\n", o.tip_views);
+    return kExitBadInput;
+  }
   config::CellConfig ref = cfg;
   ref.scan.poses = sim::design_scan_poses(cfg.sim, cfg.scanner);  // the paper's 5 x 5: the reference plans
   plan::PlanParams prm = app::plan_params_from_config(ref, ref.sim.true_Y);
@@ -46,6 +54,8 @@ int run_design_scan(const config::CellConfig& cfg, const DesignScanOptions& o) {
   opt.per_family = o.per_family;
   opt.max_spacing_mm = o.max_spacing_mm;
   opt.targets.landmark_views = o.landmark_views;
+  opt.targets.tip_views = o.tip_views;
+  opt.min_gain = static_cast<std::size_t>(o.min_gain);
   auto d = sim::design_scan(ref, prm, crop, opt);
   if (!d) {
     std::fprintf(stderr, "design-scan: %s\n", d.error().c_str());
@@ -56,13 +66,13 @@ int run_design_scan(const config::CellConfig& cfg, const DesignScanOptions& o) {
     std::printf("pose %zu: area %d index %d  %s\n", i + 1, d->poses[i].area, d->poses[i].index,
                 st.chosen_labels[i].c_str());
   for (std::size_t k = 0; k < sim::kTargetKinds; ++k)
-    std::printf("targets %-13s %6zu, %zu with a view no candidate gives\n",
+    std::printf("targets %-13s %6zu, %zu with a view left unseen\n",
                 sim::target_kind_name(static_cast<sim::TargetKind>(k)), st.kind_targets[k], st.kind_unmet[k]);
   std::printf("greedy gains:");
   for (std::size_t g : st.gains) std::printf(" %zu", g);
   std::printf("\n");
   std::printf(
-      "design-scan: %zu poses cover %zu targets (%zu views) on %zu carcasses; %zu views no candidate gives; %d of "
+      "design-scan: %zu poses cover %zu targets (%zu views) on %zu carcasses; %zu views left unseen; %d of "
       "%d candidates usable (%d unreachable, %d in a keep-out volume)\n",
       d->poses.size(), st.targets, st.target_views, st.carcasses.size(), st.shortfall, st.usable_candidates,
       st.candidates.generated, st.candidates.unreachable, st.candidates.collides);

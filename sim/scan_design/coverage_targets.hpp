@@ -7,9 +7,10 @@
 //     cut 2 on the flank), one view each;
 //   - the landmark regions, from the planner's filtered cloud in cells of
 //     cell_mm: the neck end (within 20 mm of z_neck, inside the centre
-//     radius), the hind legs' ends (within 20 mm of z_hindleg), each
-//     foreleg tip (within 30 mm), landmark_views views each (a hole in one
-//     scan must not move a landmark);
+//     radius) and the hind legs' ends (within 20 mm of z_hindleg),
+//     landmark_views views each; each foreleg tip (within 30 mm), tip_views
+//     views each (the tip is a small sphere seen at grazing angles: a hole
+//     in the one scan that sees it moves it);
 //   - the middle third of the height (the centre line's area-weighted
 //     centroid), in cells of 2 x cell_mm, one view.
 // Each target is moved onto the model's surface (one projection step).
@@ -43,7 +44,8 @@ struct CoverageTarget {
 
 struct TargetOptions {
   double cell_mm = 10;
-  int landmark_views = 2;
+  int landmark_views = 1;
+  int tip_views = 2;
 };
 
 // cfg.scan.poses are the reference poses. Error: the reference plan refused.

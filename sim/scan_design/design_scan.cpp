@@ -100,7 +100,7 @@ Expected<Design, std::string> design_scan(const config::CellConfig& cfg, const p
   }
   st.targets = demand.size();
   for (int v : demand) st.target_views += static_cast<std::size_t>(v);
-  const CoverResult cover = greedy_multicover(sets, demand);
+  const CoverResult cover = greedy_multicover(sets, demand, o.min_gain);
   st.shortfall = cover.shortfall;
   st.unmet_targets = cover.unmet_elements;
   st.gains = cover.gain;
@@ -154,9 +154,10 @@ std::string design_toml(const Design& d, const DesignOptions& o) {
   char buf[256];
   std::snprintf(buf, sizeof buf,
                 "# %zu poses cover %zu targets (%zu views) on %zu carcasses of the size envelope at <= %.1f mm\n"
-                "# point spacing; %zu views on %zu targets no candidate gives; %d of %d candidates usable\n"
+                "# point spacing (min gain %zu); %zu views on %zu targets left unseen; %d of %d candidates usable\n"
                 "# (%d unreachable, %d in a keep-out volume).\n",
-                d.poses.size(), st.targets, st.target_views, st.carcasses.size(), o.max_spacing_mm, st.shortfall,
+                d.poses.size(), st.targets, st.target_views, st.carcasses.size(), o.max_spacing_mm, o.min_gain,
+                st.shortfall,
                 st.unmet_targets, st.usable_candidates, st.candidates.generated, st.candidates.unreachable,
                 st.candidates.collides);
   s += buf;

@@ -44,8 +44,12 @@ struct DesignOptions {
   // max_spacing_mm, or reference_factor x the best the reference poses
   // give there where that is larger (a grazing flank the 5 x 5 saw only
   // sparsely need not be seen better).
-  double max_spacing_mm = 4.0;
+  double max_spacing_mm = 6.0;
   double reference_factor = 1.5;
+  // The greedy stops when the best next pose adds fewer target-views than
+  // this (1: a full cover; larger trades a few rare targets for poses, and
+  // the coverage test says whether the plans still hold).
+  std::size_t min_gain = 1;
 };
 
 struct DesignStats {
@@ -53,10 +57,10 @@ struct DesignStats {
   int usable_candidates = 0;
   std::vector<EnvelopeCarcass> carcasses;
   std::size_t targets = 0, target_views = 0;
-  std::size_t shortfall = 0, unmet_targets = 0;  // views no candidate can give
+  std::size_t shortfall = 0, unmet_targets = 0;  // views left unseen (no candidate gives them, or below min_gain)
   std::vector<std::string> chosen_labels;        // in visiting order
   std::vector<std::size_t> gains;                // element-views each pose added, in the greedy's order
-  // per TargetKind: targets, and those with a view no candidate gives
+  // per TargetKind: targets, and those with a view left unseen
   std::array<std::size_t, kTargetKinds> kind_targets{}, kind_unmet{};
 };
 

@@ -5,7 +5,8 @@
 
 namespace ovicut::sim {
 
-CoverResult greedy_multicover(const std::vector<std::vector<std::size_t>>& sets, const std::vector<int>& demand) {
+CoverResult greedy_multicover(const std::vector<std::vector<std::size_t>>& sets, const std::vector<int>& demand,
+                              std::size_t min_gain) {
   std::vector<int> need = demand;
   std::vector<bool> taken(sets.size(), false);
   CoverResult r;
@@ -18,7 +19,7 @@ CoverResult greedy_multicover(const std::vector<std::vector<std::size_t>>& sets,
         if (need[e] > 0) ++gain;
       if (gain > best_gain) best = s, best_gain = gain;
     }
-    if (best == sets.size()) break;
+    if (best == sets.size() || best_gain < min_gain) break;
     taken[best] = true;
     r.chosen.push_back(best);
     r.gain.push_back(best_gain);
