@@ -76,6 +76,8 @@ int run_design_scan(const config::CellConfig& cfg, const DesignScanOptions& o) {
       "%d candidates usable (%d unreachable, %d in a keep-out volume)\n",
       d->poses.size(), st.targets, st.target_views, st.carcasses.size(), st.shortfall, st.usable_candidates,
       st.candidates.generated, st.candidates.unreachable, st.candidates.collides);
+  std::printf("design-scan: tour park -> poses -> park %.2f %s\n", st.tour_s,
+              st.tour_timed ? "s of joint moves (at full joint speed)" : "rad of joint distance");
   if (auto w = app::write_file_atomically(o.out, sim::design_toml(*d, opt)); !w) {
     std::fprintf(stderr, "design-scan: %s\n", w.error().what.c_str());
     return kExitEnvironment;

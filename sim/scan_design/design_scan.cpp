@@ -133,6 +133,25 @@ Expected<Design, std::string> design_scan(const config::CellConfig& cfg, const p
     at = cands[*best].q;
     left.erase(best);
   }
+  // 2-opt on the closed tour park -> poses -> park (the robot parks after
+  // scanning): reverse a stretch wherever that shortens it.
+  auto at_k = [&](std::size_t k) -> const Joints& {
+    return k == 0 || k == tour.size() + 1 ? cfg.scan_robot.park : cands[tour[k - 1]].q;
+  };
+  for (bool better = true; better;) {
+    better = false;
+    for (std::size_t i = 1; i + 1 <= tour.size(); ++i)
+      for (std::size_t j = i + 1; j <= tour.size(); ++j) {
+        const double before = cost(at_k(i - 1), at_k(i)) + cost(at_k(j), at_k(j + 1));
+        const double after = cost(at_k(i - 1), at_k(j)) + cost(at_k(i), at_k(j + 1));
+        if (after < before - 1e-9) {
+          std::reverse(tour.begin() + static_cast<std::ptrdiff_t>(i - 1), tour.begin() + static_cast<std::ptrdiff_t>(j));
+          better = true;
+        }
+      }
+  }
+  for (std::size_t k = 0; k <= tour.size(); ++k) st.tour_s += cost(at_k(k), at_k(k + 1));
+  st.tour_timed = timed;
   std::vector<double> levels;
   for (std::size_t c : tour) levels.push_back(cands[c].height_mm);
   std::sort(levels.begin(), levels.end(), std::greater<>());

@@ -4,7 +4,9 @@
 // coverage target (coverage_targets.hpp) at the planner's density
 // (visibility.hpp) on carcasses across the size envelope of the carcass
 // model, chosen by greedy set multicover (set_cover.hpp), then ordered for
-// a short tour of the scanning robot from its park position.
+// a short tour of the scanning robot from its park position (nearest
+// neighbour, then 2-opt, in synchronised joint-move time at the configured
+// joint speeds).
 #include <array>
 #include <cstdint>
 #include <string>
@@ -59,6 +61,8 @@ struct DesignStats {
   std::size_t targets = 0, target_views = 0;
   std::size_t shortfall = 0, unmet_targets = 0;  // views left unseen (no candidate gives them, or below min_gain)
   std::vector<std::string> chosen_labels;        // in visiting order
+  double tour_s = 0;                             // park -> poses -> park: joint-move time (s) or distance (rad)
+  bool tour_timed = false;
   std::vector<std::size_t> gains;                // element-views each pose added, in the greedy's order
   // per TargetKind: targets, and those with a view left unseen
   std::array<std::size_t, kTargetKinds> kind_targets{}, kind_unmet{};

@@ -49,8 +49,8 @@ TEST(FullCycle, InProcessThreeCarcassesCompleteWithSevenCutsEach) {
     EXPECT_TRUE(c.completed);
     EXPECT_EQ(c.cuts_done, 7);
     EXPECT_EQ(c.alarm_count, 0);
-    // 25 scans held 2 s each and the steriliser's dwell bound a cycle from below.
-    EXPECT_GT(c.cycle_time_s, 25 * 2.0 + cfg.cutter.steriliser_dwell_s);
+    // the scans held 2 s each and the steriliser's dwell bound a cycle from below.
+    EXPECT_GT(c.cycle_time_s, static_cast<double>(cfg.scan.poses.size()) * 2.0 + cfg.cutter.steriliser_dwell_s);
     EXPECT_LT(c.cycle_time_s, 600.0);
     const std::string base = dir + "/carcass-" + std::to_string(c.id) + ".plan";
     const std::string json = slurp(base + ".json");
