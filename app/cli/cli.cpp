@@ -117,7 +117,9 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   c_ds->add_option("--max-spacing-mm", ds.max_spacing_mm, "largest point spacing on the surface a view counts at")
       ->capture_default_str();
-  c_ds->add_option("--landmark-views", ds.landmark_views, "poses that must see the neck and hind-leg ends (1..4)")
+  c_ds->add_option("--landmark-views", ds.landmark_views, "poses that must see the neck end (1..4)")
+      ->capture_default_str();
+  c_ds->add_option("--hind-views", ds.hind_views, "poses that must see the hind legs' ends (1..4)")
       ->capture_default_str();
   c_ds->add_option("--tip-views", ds.tip_views, "poses that must see each foreleg tip (1..4)")->capture_default_str();
   c_ds->add_option("--min-gain", ds.min_gain, "stop when the next pose adds fewer target-views (1: a full cover)")

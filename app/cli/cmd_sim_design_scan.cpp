@@ -40,6 +40,10 @@ int run_design_scan(const config::CellConfig& cfg, const DesignScanOptions& o) {
     std::fprintf(stderr, "design-scan: --min-gain: %d is outside 1..100000\n", o.min_gain);
     return kExitBadInput;
   }
+  if (o.hind_views < 1 || o.hind_views > 4) {
+    std::fprintf(stderr, "design-scan: --hind-views: %d is outside 1..4\n", o.hind_views);
+    return kExitBadInput;
+  }
   if (o.tip_views < 1 || o.tip_views > 4) {
     std::fprintf(stderr, "design-scan: --tip-views: %d is outside 1..4\n", o.tip_views);
     return kExitBadInput;
@@ -55,6 +59,7 @@ int run_design_scan(const config::CellConfig& cfg, const DesignScanOptions& o) {
   opt.max_spacing_mm = o.max_spacing_mm;
   opt.targets.landmark_views = o.landmark_views;
   opt.targets.tip_views = o.tip_views;
+  opt.targets.hind_views = o.hind_views;
   opt.min_gain = static_cast<std::size_t>(o.min_gain);
   auto d = sim::design_scan(ref, prm, crop, opt);
   if (!d) {

@@ -67,7 +67,8 @@ struct DesignScanOptions {
   std::string out;              // the [[scan.poses]] tables (TOML)
   int per_family = 6;           // envelope carcasses per shape family
   double max_spacing_mm = 6.0;  // the planner's density: largest point spacing on the surface
-  int landmark_views = 1;       // poses that must see the neck end and the hind legs' ends
+  int landmark_views = 1;       // poses that must see the neck end
+  int hind_views = 1;           // poses that must see the hind legs' ends
   int tip_views = 2;            // poses that must see each foreleg tip
   int min_gain = 1;             // the greedy stops below this many target-views per pose
 };

@@ -100,7 +100,8 @@ Expected<std::vector<CoverageTarget>, std::string> coverage_targets(const config
   }
   const int lv = o.landmark_views;
   neck.for_each_centroid([&](const Vec3& c) { out.push_back(on_surface(carcass, c, TargetKind::Neck, 0, lv)); });
-  hind.for_each_centroid([&](const Vec3& c) { out.push_back(on_surface(carcass, c, TargetKind::Hindleg, 0, lv)); });
+  hind.for_each_centroid(
+      [&](const Vec3& c) { out.push_back(on_surface(carcass, c, TargetKind::Hindleg, 0, o.hind_views)); });
   const int tv = o.tip_views;
   tip0.for_each_centroid([&](const Vec3& c) { out.push_back(on_surface(carcass, c, TargetKind::ForelegTip, 0, tv)); });
   tip1.for_each_centroid([&](const Vec3& c) { out.push_back(on_surface(carcass, c, TargetKind::ForelegTip, 0, tv)); });

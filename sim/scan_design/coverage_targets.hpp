@@ -7,8 +7,9 @@
 //     cut 2 on the flank), one view each;
 //   - the landmark regions, from the planner's filtered cloud in cells of
 //     cell_mm: the neck end (within 20 mm of z_neck, inside the centre
-//     radius) and the hind legs' ends (within 20 mm of z_hindleg),
-//     landmark_views views each; each foreleg tip (within 30 mm), tip_views
+//     radius), landmark_views views each; the hind legs' ends (within 20 mm
+//     of z_hindleg: the rims of flat cut faces seen from below, grazing),
+//     hind_views each; each foreleg tip (within 30 mm), tip_views
 //     views each (the tip is a small sphere seen at grazing angles: a hole
 //     in the one scan that sees it moves it);
 //   - the middle third of the height (the centre line's area-weighted
@@ -45,6 +46,11 @@ struct CoverageTarget {
 struct TargetOptions {
   double cell_mm = 10;
   int landmark_views = 1;
+  int hind_views = 1;
+  // z_hindleg is the highest sample: on the rim of a flat cut face seen
+  // from below, the samples' spacing there is how far below the rim the
+  // highest can fall, so these targets need a finer one (no relaxation).
+  double hind_spacing_mm = 0;  // 0: as the other targets
   int tip_views = 2;
 };
 

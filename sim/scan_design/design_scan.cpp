@@ -85,6 +85,7 @@ Expected<Design, std::string> design_scan(const config::CellConfig& cfg, const p
       double best = std::numeric_limits<double>::infinity();
       for (const Pose& T : reference) best = std::min(best, view_spacing(view, carcass, T, t));
       t.max_spacing_mm = std::isfinite(best) ? std::max(o.max_spacing_mm, o.reference_factor * best) : o.max_spacing_mm;
+      if (t.kind == TargetKind::Hindleg && o.targets.hind_spacing_mm > 0) t.max_spacing_mm = o.targets.hind_spacing_mm;
     }
     const std::size_t base = demand.size();
     for (const auto& t : *targets) demand.push_back(t.views), kinds.push_back(t.kind);

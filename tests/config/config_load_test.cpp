@@ -25,8 +25,7 @@ TEST(ConfigLoad, EmbeddedSimConfigLoads) {
   EXPECT_EQ(c.scan_link.heartbeat_period_ms, 100);
   EXPECT_EQ(c.scan_link.heartbeat_timeout_ms, 500);
   EXPECT_EQ(c.timing.control_period_ms, 4);
-  // the poses designed by `ovicut design-scan` (docs/cell.md); 25 stays the capacity
-  EXPECT_EQ(c.scan.poses.size(), 21u);
+  EXPECT_EQ(c.scan.poses.size(), 25u);
   EXPECT_DOUBLE_EQ(c.scan.hold_s, 2.0);
   EXPECT_GE(c.capacity.max_points_per_scan, 300000);
   EXPECT_GE(c.capacity.max_scans, 25);

@@ -4,7 +4,8 @@ ovicut_test(scan_design_test
   LINKS ovicut_sim
   LABELS unit)
 
-# The shipped poses over envelope carcasses, planned by the real planner.
+# The designed poses (config/cell.designed.toml) over envelope carcasses,
+# planned by the real planner; and short pose sets that must fail.
 ovicut_test(scan_coverage_test
   SOURCES scan_coverage_test.cpp
   LINKS ovicut_app ovicut_sim
@@ -15,6 +16,5 @@ ovicut_test(design_scan_cli_test
   SOURCES design_scan_cli_test.cpp
   LINKS ovicut_app ovicut_sim
   LABELS sim)
-target_compile_definitions(design_scan_cli_test PRIVATE OVICUT_BINARY="$<TARGET_FILE:ovicut>"
-  OVICUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(design_scan_cli_test PRIVATE OVICUT_BINARY="$<TARGET_FILE:ovicut>")
 add_dependencies(design_scan_cli_test ovicut)

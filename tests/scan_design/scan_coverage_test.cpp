@@ -1,8 +1,9 @@
-// The shipped scan poses (config/cell.sim.toml, designed by `ovicut
+// The designed scan poses (config/cell.designed.toml, written by `ovicut
 // design-scan`) against carcasses across the size envelope, held apart from
 // the design's: planned by the real planner, each must keep the planner
 // issue's quality (coverage_check.hpp). And a deliberately short pose set
-// must fail the same check, so the check can fire.
+// must fail the same check, so the check can fire. (The shipped
+// cell.sim.toml keeps the paper's 25: docs/cell.md says why.)
 // To try another design before shipping it:
 //   OVICUT_COVERAGE_CONFIG=cell.toml OVICUT_COVERAGE_PER_FAMILY=6 scan_coverage_test
 #include <gtest/gtest.h>
@@ -31,7 +32,7 @@ constexpr std::uint64_t kTestSeeds = 30000;  // the design used 20000..
 
 config::CellConfig config_under_test() {
   const char* f = std::getenv("OVICUT_COVERAGE_CONFIG");
-  return f ? config::load_file(f) : config::load_embedded_sim();
+  return config::load_file(f ? f : OVICUT_SOURCE_DIR "/config/cell.designed.toml");
 }
 
 int per_family() {
@@ -62,11 +63,25 @@ int run(const config::CellConfig& cfg, const std::vector<config::ScanPose>& pose
   return failed;
 }
 
-TEST(ScanCoverage, ShippedPosesKeepThePlanQualityAcrossTheEnvelope) {
+TEST(ScanCoverage, DesignedPosesKeepThePlanQualityAcrossTheEnvelope) {
   const config::CellConfig cfg = config_under_test();
   ASSERT_LT(cfg.scan.poses.size(), 25u) << "not the designed poses";
   ASSERT_TRUE(sim::check_scan_poses_reachable(cfg.scan.poses, cfg.scan_robot));
   EXPECT_EQ(run(cfg, cfg.scan.poses, per_family(), true), 0);
+}
+
+// The fast-scanner file holds the same poses.
+TEST(ScanCoverage, FastScanFileHasTheSamePoses) {
+  const config::CellConfig a = config::load_file(OVICUT_SOURCE_DIR "/config/cell.designed.toml");
+  const config::CellConfig b = config::load_file(OVICUT_SOURCE_DIR "/config/cell.designed.fastscan.toml");
+  ASSERT_EQ(a.scan.poses.size(), b.scan.poses.size());
+  for (std::size_t i = 0; i < a.scan.poses.size(); ++i) {
+    EXPECT_EQ(a.scan.poses[i].area, b.scan.poses[i].area);
+    EXPECT_EQ(a.scan.poses[i].index, b.scan.poses[i].index);
+    EXPECT_LT((a.scan.poses[i].flange.t - b.scan.poses[i].flange.t).norm(), 1e-9);
+  }
+  EXPECT_DOUBLE_EQ(a.scan.hold_s, 2.0);
+  EXPECT_DOUBLE_EQ(b.scan.hold_s, 0.3);
 }
 
 // Without the designed set's top level (its highest scanner positions) the
