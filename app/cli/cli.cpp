@@ -109,9 +109,9 @@ int run(int argc, char** argv) {
   c_cam->add_option("--pose", cam.pose, "render from this scan pose (1-based)");
 
   DesignScanOptions ds;
-  CLI::App* c_ds = add_command(app, "design-scan",
-                               "choose the fewest scan poses that cover what the plan needs (simulated carcasses)",
-                               config_path);
+  CLI::App* c_ds =
+      add_command(app, "design-scan",
+                  "choose the fewest scan poses that cover what the plan needs (simulated carcasses)", config_path);
   c_ds->add_option("--out", ds.out, "write the [[scan.poses]] tables here (TOML)")->required()->type_name("FILE");
   c_ds->add_option("--carcasses-per-family", ds.per_family, "envelope carcasses per shape family (1..12)")
       ->capture_default_str();

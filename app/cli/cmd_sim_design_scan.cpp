@@ -8,6 +8,7 @@
 // no usable candidate, over capacity.max_scans), 2 bad options, 4 FILE
 // could not be written.
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "app/cli/commands.hpp"
@@ -47,6 +48,12 @@ int run_design_scan(const config::CellConfig& cfg, const DesignScanOptions& o) {
   if (o.tip_views < 1 || o.tip_views > 4) {
     std::fprintf(stderr, "design-scan: --tip-views: %d is outside 1..4\n", o.tip_views);
     return kExitBadInput;
+  }
+  // Refuse a folder that is not there before the minute of work, not after.
+  const std::filesystem::path dir = std::filesystem::path(o.out).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir)) {
+    std::fprintf(stderr, "design-scan: --out %s: folder %s does not exist\n", o.out.c_str(), dir.string().c_str());
+    return kExitEnvironment;
   }
   config::CellConfig ref = cfg;
   ref.scan.poses = sim::design_scan_poses(cfg.sim, cfg.scanner);  // the paper's 5 x 5: the reference plans

@@ -47,11 +47,11 @@ struct CandidateGrid {
 };
 
 struct Candidate {
-  Pose scanner_O2;            // T_O2_S
-  config::ScanPose pose;      // flange A in {O1} (area and index set when chosen)
-  Joints q{};                 // the scanning robot's joints there (nearest to park)
-  double height_mm = 0;       // the grid's height level
-  std::string label;          // "z1250 az-15 el+15 d640 roll0"
+  Pose scanner_O2;        // T_O2_S
+  config::ScanPose pose;  // flange A in {O1} (area and index set when chosen)
+  Joints q{};             // the scanning robot's joints there (nearest to park)
+  double height_mm = 0;   // the grid's height level
+  std::string label;      // "z1250 az-15 el+15 d640 roll0"
 };
 
 struct CandidateCounts {

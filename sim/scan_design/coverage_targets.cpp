@@ -18,8 +18,9 @@ class CellSum {
  public:
   explicit CellSum(double cell) : cell_(cell) {}
   void add(const Vec3& p) {
-    auto key = std::make_tuple(static_cast<long>(std::floor(p.x() / cell_)), static_cast<long>(std::floor(p.y() / cell_)),
-                               static_cast<long>(std::floor(p.z() / cell_)));
+    auto key =
+        std::make_tuple(static_cast<long>(std::floor(p.x() / cell_)), static_cast<long>(std::floor(p.y() / cell_)),
+                        static_cast<long>(std::floor(p.z() / cell_)));
     auto [it, fresh] = cells_.try_emplace(key, Vec3::Zero(), 0);  // Eigen leaves a default Vec3 uninitialised
     it->second.first += p;
     ++it->second.second;

@@ -31,11 +31,19 @@ std::vector<EnvelopeCarcass> envelope_carcasses(int per_family, std::uint64_t fi
                        p.centre_x_mm, p.centre_y_mm}});
     }
     // (column, largest?) in the order of the comment in design_scan.hpp
-    const std::pair<int, bool> picks[] = {{0, true}, {0, false}, {1, true}, {1, false}, {2, true}, {3, false},
-                                          {4, true}, {4, false}, {5, false}, {5, true}, {6, false}, {6, true}};
-    const char* names[] = {"tallest",    "shortest",      "widest",           "narrowest",
-                           "highest hind legs", "lowest neck end", "most yaw +", "most yaw -",
-                           "nearest centre line", "farthest centre line", "lowest-y centre line",
+    const std::pair<int, bool> picks[] = {{0, true}, {0, false}, {1, true},  {1, false}, {2, true},  {3, false},
+                                          {4, true}, {4, false}, {5, false}, {5, true},  {6, false}, {6, true}};
+    const char* names[] = {"tallest",
+                           "shortest",
+                           "widest",
+                           "narrowest",
+                           "highest hind legs",
+                           "lowest neck end",
+                           "most yaw +",
+                           "most yaw -",
+                           "nearest centre line",
+                           "farthest centre line",
+                           "lowest-y centre line",
                            "highest-y centre line"};
     int taken = 0;
     for (std::size_t k = 0; k < std::size(picks) && taken < per_family; ++k) {
@@ -74,8 +82,7 @@ Expected<Design, std::string> design_scan(const config::CellConfig& cfg, const p
   for (const auto& e : st.carcasses) {
     const CarcassModel carcass = make_carcass(e);
     auto targets = coverage_targets(cfg, prm, crop, carcass, e.seed, o.targets);
-    if (!targets)
-    {
+    if (!targets) {
       char what[96];
       std::snprintf(what, sizeof what, "carcass family %d seed %llu (%s): ", e.family,
                     static_cast<unsigned long long>(e.seed), e.why.c_str());
@@ -146,7 +153,8 @@ Expected<Design, std::string> design_scan(const config::CellConfig& cfg, const p
         const double before = cost(at_k(i - 1), at_k(i)) + cost(at_k(j), at_k(j + 1));
         const double after = cost(at_k(i - 1), at_k(j)) + cost(at_k(i), at_k(j + 1));
         if (after < before - 1e-9) {
-          std::reverse(tour.begin() + static_cast<std::ptrdiff_t>(i - 1), tour.begin() + static_cast<std::ptrdiff_t>(j));
+          std::reverse(tour.begin() + static_cast<std::ptrdiff_t>(i - 1),
+                       tour.begin() + static_cast<std::ptrdiff_t>(j));
           better = true;
         }
       }
@@ -177,9 +185,8 @@ std::string design_toml(const Design& d, const DesignOptions& o) {
                 "# point spacing (min gain %zu); %zu views on %zu targets left unseen; %d of %d candidates usable\n"
                 "# (%d unreachable, %d in a keep-out volume).\n",
                 d.poses.size(), st.targets, st.target_views, st.carcasses.size(), o.max_spacing_mm, o.min_gain,
-                st.shortfall,
-                st.unmet_targets, st.usable_candidates, st.candidates.generated, st.candidates.unreachable,
-                st.candidates.collides);
+                st.shortfall, st.unmet_targets, st.usable_candidates, st.candidates.generated,
+                st.candidates.unreachable, st.candidates.collides);
   s += buf;
   s += "# carcasses:";
   for (const auto& e : st.carcasses) {

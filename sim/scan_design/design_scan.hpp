@@ -37,7 +37,7 @@ std::vector<EnvelopeCarcass> envelope_carcasses(int per_family, std::uint64_t fi
 CarcassModel make_carcass(const EnvelopeCarcass& e);
 
 struct DesignOptions {
-  int per_family = 6;              // envelope carcasses per shape family
+  int per_family = 6;                // envelope carcasses per shape family
   std::uint64_t first_seed = 20000;  // held apart from the tests' seeds
   CandidateGrid grid;
   KeepOut keep_out;
@@ -63,7 +63,7 @@ struct DesignStats {
   std::vector<std::string> chosen_labels;        // in visiting order
   double tour_s = 0;                             // park -> poses -> park: joint-move time (s) or distance (rad)
   bool tour_timed = false;
-  std::vector<std::size_t> gains;                // element-views each pose added, in the greedy's order
+  std::vector<std::size_t> gains;  // element-views each pose added, in the greedy's order
   // per TargetKind: targets, and those with a view left unseen
   std::array<std::size_t, kTargetKinds> kind_targets{}, kind_unmet{};
 };

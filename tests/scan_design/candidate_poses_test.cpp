@@ -73,8 +73,7 @@ TEST(Visibility, SeesTheBackNotTheBelly) {
   back.n = n;
   back.max_spacing_mm = 4;
   EXPECT_TRUE(sees(v, carcass, T, back));
-  EXPECT_NEAR(view_spacing(v, carcass, T, back), cfg.sim.point_spacing_mm * hit / cfg.scanner.working_distance_mm,
-              0.1);
+  EXPECT_NEAR(view_spacing(v, carcass, T, back), cfg.sim.point_spacing_mm * hit / cfg.scanner.working_distance_mm, 0.1);
   back.max_spacing_mm = 1;  // denser than the scanner gives there
   EXPECT_FALSE(sees(v, carcass, T, back));
   // the far side along the same line: occluded (and facing away)

@@ -32,7 +32,7 @@ namespace ovicut::test {
 struct CoverageOutcome {
   std::vector<std::string> failures;
   double landmark = 0, plane = 0, surface = 0, edge = 0;  // largest errors, mm
-  double reference_landmark = 0, reference_tip = 0;        // the reference plan's, for comparison
+  double reference_landmark = 0, reference_tip = 0;       // the reference plan's, for comparison
 };
 
 inline constexpr double kLandmarkTolMm = 2.0, kPlaneTolMm = 2.0, kSurfaceTolMm = 2.0, kEdgeTolMm = 6.0;
@@ -102,9 +102,9 @@ inline CoverageOutcome check_coverage(const config::CellConfig& cfg, const std::
     ref_parts[c] = ref->cuts[c].parts;
   }
   const auto& t = carcass.truth();
-  out.reference_landmark = std::max({std::abs(ref->landmarks.z_neck - t.z_neck),
-                                     std::abs(ref->landmarks.z_foreleg - t.z_foreleg),
-                                     std::abs(ref->landmarks.z_hindleg - t.z_hindleg)});
+  out.reference_landmark =
+      std::max({std::abs(ref->landmarks.z_neck - t.z_neck), std::abs(ref->landmarks.z_foreleg - t.z_foreleg),
+                std::abs(ref->landmarks.z_hindleg - t.z_hindleg)});
   for (std::size_t s = 0; s < 2; ++s)
     out.reference_tip = std::max(out.reference_tip, std::abs(ref->landmarks.foreleg_tip[s].z() - t.foreleg_tip[s].z()));
   const plan::Plan* p = planner.plan(poses, carcass, seed, why);
@@ -113,8 +113,9 @@ inline CoverageOutcome check_coverage(const config::CellConfig& cfg, const std::
     return out;
   }
   const auto& L = p->landmarks;
-  const std::array<std::pair<const char*, double>, 3> lm{
-      {{"z_neck", L.z_neck - t.z_neck}, {"z_foreleg", L.z_foreleg - t.z_foreleg}, {"z_hindleg", L.z_hindleg - t.z_hindleg}}};
+  const std::array<std::pair<const char*, double>, 3> lm{{{"z_neck", L.z_neck - t.z_neck},
+                                                          {"z_foreleg", L.z_foreleg - t.z_foreleg},
+                                                          {"z_hindleg", L.z_hindleg - t.z_hindleg}}};
   for (const auto& [name, e] : lm) {
     out.landmark = std::max(out.landmark, std::abs(e));
     if (std::abs(e) > kLandmarkTolMm) std::snprintf(buf, sizeof buf, "%s off by %+.2f mm", name, e), fail(buf);

@@ -99,7 +99,8 @@ TEST_F(DesignScanCli, WritesPosesTheLoaderAccepts) {
   EXPECT_LT(cfg.scan.poses.size(), 25u);
   EXPECT_TRUE(sim::check_scan_poses_reachable(cfg.scan.poses, cfg.scan_robot));
   // Unwritable: exit 4, the old file untouched.
-  EXPECT_EQ(run_ovicut({"design-scan", "--out", path("no/such/dir/poses.toml"), "--carcasses-per-family", "1"}, log), 4);
+  EXPECT_EQ(run_ovicut({"design-scan", "--out", path("no/such/dir/poses.toml"), "--carcasses-per-family", "1"}, log),
+            4);
   EXPECT_NE(slurp(log).find("no/such/dir"), std::string::npos) << slurp(log);
 }
 
