@@ -56,6 +56,7 @@ int run(const config::CellConfig& cfg, const std::vector<config::ScanPose>& pose
         e.family, static_cast<unsigned long long>(e.seed), e.why.c_str(), r.landmark, r.reference_landmark,
         r.reference_tip, r.plane, r.surface, r.edge, what.c_str());
     if (!r.failures.empty()) ++failed;
+    if (!expect_pass && failed > 0) break;  // it fired: enough
     if (expect_pass) {
       EXPECT_TRUE(r.failures.empty()) << "family " << e.family << " seed " << e.seed << what;
     }
