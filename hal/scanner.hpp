@@ -30,6 +30,9 @@ class Scanner {
   [[nodiscard]] virtual Pose target() const = 0;
   // Back to Idle after Ready or Failed.
   virtual void acknowledge() = 0;
+  // Why the last scan failed, in words, for the journal (read while poll()
+  // says Failed, before acknowledge(); no allocation). "" when unknown.
+  [[nodiscard]] virtual const char* failure_reason() const { return ""; }
 };
 
 }  // namespace ovicut::hal

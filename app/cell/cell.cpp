@@ -54,7 +54,7 @@ void Cell::recover_unknown_carcass(std::uint32_t carcass_id) {
   fresh_scan_ = false;
   state_ = State::Aborted;
   alarms_.raise(AlarmCode::CarcassStateUnknown, now_, carcass_id);
-  obs_.on_alarm(Alarm{AlarmCode::CarcassStateUnknown, now_, carcass_id, 0}, "I8");
+  obs_.on_alarm(Alarm{AlarmCode::CarcassStateUnknown, now_, carcass_id, 0}, "I8", "");
 }
 
 bool Cell::command(Command c, const char** why) {
@@ -127,10 +127,10 @@ void Cell::read_inputs(hal::Nanos now) {
   in_ = i;
 }
 
-void Cell::raise(AlarmCode c, hal::Nanos now, std::int32_t detail, const char* rule) {
+void Cell::raise(AlarmCode c, hal::Nanos now, std::int32_t detail, const char* rule, const char* reason) {
   if (InterlockMutator::drops(*this, rule)) return;
   if (!alarms_.raise(c, now, carcass_id_, detail)) return;
-  obs_.on_alarm(alarms_[alarms_.size() - 1], rule);
+  obs_.on_alarm(alarms_[alarms_.size() - 1], rule, reason);
   if (in_carcass_ && result_.alarm_count < static_cast<int>(result_.alarms.size())) {
     bool seen = false;
     for (int k = 0; k < result_.alarm_count; ++k) seen = seen || result_.alarms[static_cast<std::size_t>(k)] == c;

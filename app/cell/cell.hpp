@@ -52,7 +52,9 @@ struct CellObserver {
   virtual ~CellObserver() = default;
   virtual void on_state(State from, State to, hal::Nanos now) = 0;
   virtual void on_phase(Phase p, std::uint32_t carcass, int index, hal::Nanos now) = 0;
-  virtual void on_alarm(const Alarm& a, const char* rule) = 0;  // rule: interlock id or ""
+  // rule: interlock id or ""; reason: what the device said (a failed scan's
+  // cause), or "". Both valid for the call only.
+  virtual void on_alarm(const Alarm& a, const char* rule, const char* reason) = 0;
   virtual void on_carcass_start(std::uint32_t carcass, hal::Nanos now) = 0;
   virtual void on_plan(std::uint32_t carcass, const PlanSummary& s, bool ok, const char* error) = 0;
   virtual void on_cut_done(std::uint32_t carcass, int cut_id, hal::Nanos now) = 0;
@@ -159,13 +161,17 @@ class Cell final : public drivers::CommandGate {
   friend struct InterlockMutator;  // the mutation tests' hooks (app/safety)
   void read_inputs(hal::Nanos now);
   void judge_alarms(hal::Nanos now);
-  void raise(AlarmCode c, hal::Nanos now, std::int32_t detail = 0, const char* rule = "");
+  void raise(AlarmCode c, hal::Nanos now, std::int32_t detail = 0, const char* rule = "", const char* reason = "");
   void apply_reaction(Reaction r);
   void stop_motion();
   void step_state(hal::Nanos now);
   void enter(State s, hal::Nanos now);
   void step_cycle(hal::Nanos now);
   void set_phase(Phase p, hal::Nanos now, int index = 0);
+  // How long scan_acquire waits for the scanner: its trigger timeout, once
+  // per capture a GenICam camera may take (an incomplete frame is
+  // triggered again, [scanner] frame_retries).
+  [[nodiscard]] hal::Nanos scan_acquire_timeout() const;
   void write_outputs(hal::Nanos now);
   bool robots_parked() const;
   bool robots_still() const;

@@ -177,9 +177,12 @@ void Cell::step_cycle(hal::Nanos now) {
         } else {
           set_phase(Phase::ScanPark, now);
         }
-      } else if (st == hal::ScanState::Failed || now - phase_start_ > hal::ms_to_ns(cfg_.scanner.trigger_timeout_ms)) {
+      } else if (st == hal::ScanState::Failed || now - phase_start_ > scan_acquire_timeout()) {
+        // The reason is the scanner's until acknowledge() frees it.
+        const char* why =
+            st == hal::ScanState::Failed ? scanner_.failure_reason() : "no scan within the cell's timeout";
+        raise(AlarmCode::ScanFailed, now, scan_k_, "", why);
         scanner_.acknowledge();
-        raise(AlarmCode::ScanFailed, now, scan_k_);
       }
       break;
     }
@@ -356,6 +359,11 @@ void Cell::step_cycle(hal::Nanos now) {
       }
       break;
   }
+}
+
+hal::Nanos Cell::scan_acquire_timeout() const {
+  const int captures = cfg_.scanner.transport == config::ScannerTransport::Genicam ? 1 + cfg_.scanner.frame_retries : 1;
+  return hal::ms_to_ns(cfg_.scanner.trigger_timeout_ms) * captures;
 }
 
 }  // namespace ovicut::app

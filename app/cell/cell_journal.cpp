@@ -42,17 +42,19 @@ void JournalObserver::on_phase(Phase p, std::uint32_t carcass, int index, hal::N
   if (next_ != nullptr) next_->on_phase(p, carcass, index, now);
 }
 
-void JournalObserver::on_alarm(const Alarm& a, const char* rule) {
+void JournalObserver::on_alarm(const Alarm& a, const char* rule, const char* reason) {
   JournalRecord r = base(RecordType::Alarm, a.carcass_id, a.time);
   r.code = static_cast<std::uint16_t>(a.code);
   r.a = a.detail;
+  // "CODE: reason rule=ID" (the rule last: the MQTT tap reads it to the end).
+  const bool has_reason = reason != nullptr && *reason != '\0', has_rule = rule != nullptr && *rule != '\0';
   char text[kJournalTextSize];
-  std::snprintf(text, sizeof text, "%s%s%s", to_string(a.code), (rule != nullptr && *rule != '\0') ? " rule=" : "",
-                rule != nullptr ? rule : "");
+  std::snprintf(text, sizeof text, "%s%s%s%s%s", to_string(a.code), has_reason ? ": " : "", has_reason ? reason : "",
+                has_rule ? " rule=" : "", has_rule ? rule : "");
   r.set_text(text);
   j_.append(r);
   j_.request_sync();
-  if (next_ != nullptr) next_->on_alarm(a, rule);
+  if (next_ != nullptr) next_->on_alarm(a, rule, reason);
 }
 
 void JournalObserver::on_carcass_start(std::uint32_t carcass, hal::Nanos now) {

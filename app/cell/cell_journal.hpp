@@ -17,7 +17,7 @@ class JournalObserver final : public CellObserver {
 
   void on_state(State from, State to, hal::Nanos now) override;
   void on_phase(Phase p, std::uint32_t carcass, int index, hal::Nanos now) override;
-  void on_alarm(const Alarm& a, const char* rule) override;
+  void on_alarm(const Alarm& a, const char* rule, const char* reason) override;
   void on_carcass_start(std::uint32_t carcass, hal::Nanos now) override;
   void on_plan(std::uint32_t carcass, const PlanSummary& s, bool ok, const char* error) override;
   void on_cut_done(std::uint32_t carcass, int cut_id, hal::Nanos now) override;

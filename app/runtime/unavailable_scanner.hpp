@@ -19,6 +19,7 @@ class UnavailableScanner final : public hal::Scanner {
   hal::ScanState poll() override { return state_; }
   [[nodiscard]] Pose target() const override { return Pose{}; }
   void acknowledge() override { state_ = hal::ScanState::Idle; }
+  [[nodiscard]] const char* failure_reason() const override { return "no scanner configured ([scanner] transport)"; }
 
  private:
   hal::ScanState state_ = hal::ScanState::Idle;

@@ -29,10 +29,11 @@ class ReportObserver final : public app::CellObserver {
     }
     last_step_ = step;
   }
-  void on_alarm(const app::Alarm& a, const char* rule) override {
+  void on_alarm(const app::Alarm& a, const char* rule, const char* reason) override {
     if (progress_) {
-      std::fprintf(stderr, "[%8.2fs] ALARM %s%s%s: %s\n", hal::ns_to_s(a.time - t0), app::to_string(a.code),
-                   *rule != '\0' ? " " : "", rule, app::alarm_info(a.code).operator_text);
+      std::fprintf(stderr, "[%8.2fs] ALARM %s%s%s: %s%s%s\n", hal::ns_to_s(a.time - t0), app::to_string(a.code),
+                   *rule != '\0' ? " " : "", rule, app::alarm_info(a.code).operator_text, *reason != '\0' ? " - " : "",
+                   reason);
     }
   }
   void on_carcass_start(std::uint32_t, hal::Nanos) override {}

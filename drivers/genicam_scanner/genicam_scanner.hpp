@@ -99,6 +99,7 @@ class GenicamScanner final : public hal::Scanner {
   hal::ScanState poll() override { return state_.load(std::memory_order_acquire); }
   [[nodiscard]] Pose target() const override { return Pose{}; }
   void acknowledge() override;
+  [[nodiscard]] const char* failure_reason() const override { return reason(); }
 
   [[nodiscard]] GenicamError last_error() const { return error_.load(std::memory_order_acquire); }
   // Why the last scan failed, in words (valid while poll() says Failed).

@@ -31,6 +31,7 @@ class AravisGenicamScanner final : public hal::Scanner {
   hal::ScanState poll() override { return scanner_.poll(); }
   [[nodiscard]] Pose target() const override { return scanner_.target(); }
   void acknowledge() override { scanner_.acknowledge(); }
+  [[nodiscard]] const char* failure_reason() const override { return scanner_.failure_reason(); }
   [[nodiscard]] GenicamStatus status() const { return scanner_.status(); }
 
  private:

@@ -82,6 +82,10 @@ class ScannerLink : public hal::Scanner {
   [[nodiscard]] ScanError last_error() const { return error_.load(std::memory_order_acquire); }
   // The bridge's text of the last error reply (valid while Failed with Bridge).
   [[nodiscard]] const char* bridge_error() const { return error_text_.data(); }
+  // The bridge's own text for an error reply, else what went wrong on the link.
+  [[nodiscard]] const char* failure_reason() const override {
+    return last_error() == ScanError::Bridge ? bridge_error() : to_string(last_error());
+  }
   [[nodiscard]] bool connected() const { return connected_.load(std::memory_order_acquire); }
   [[nodiscard]] std::uint32_t connects() const { return connects_.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint32_t resets() const { return resets_.load(std::memory_order_relaxed); }

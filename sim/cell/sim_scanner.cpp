@@ -72,6 +72,10 @@ hal::ScanState SimScanner::poll() {
   if (s != hal::ScanState::Busy) return s;
   if (rendering_.load() || clock_.now() < due_) return s;
   const bool ok = target_job_ ? target_seen_ && !fail_next_ : (render_ok_.load() && !fail_next_);
+  reason_ = ok            ? ""
+            : fail_next_  ? "injected scan failure (simulator)"
+            : target_job_ ? "target not seen"
+                          : "render failed";
   fail_next_ = false;
   state_.store(static_cast<int>(ok ? hal::ScanState::Ready : hal::ScanState::Failed));
   if (ok && !target_job_) ++scans_;

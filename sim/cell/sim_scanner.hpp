@@ -47,6 +47,7 @@ class SimScanner final : public hal::Scanner {
   hal::ScanState poll() override;
   [[nodiscard]] Pose target() const override { return target_; }
   void acknowledge() override;
+  [[nodiscard]] const char* failure_reason() const override { return reason_; }
 
   // Blocks until a running render has finished (simulated-time harness only).
   void wait();
@@ -56,6 +57,7 @@ class SimScanner final : public hal::Scanner {
   void run();
   Pose scanner_pose() const;  // {O2}->{S}, true
 
+  const char* reason_ = "";  // of the last Failed (a literal)
   const config::CellConfig& cfg_;
   const hal::Clock& clock_;
   const RobotSimulator& scan_robot_;

@@ -179,7 +179,16 @@ TEST_P(FaultMatrix, EndsDocumented) {
     for (const auto& e : r.reactions) seen = seen || sim::to_string(e.rule) == rule;
     EXPECT_TRUE(seen) << "the plant monitor saw no " << rule << " cause for " << c.fault;
   }
-  test::expect_complete_journal(test::read_records(o.journal));
+  const auto records = test::read_records(o.journal);
+  test::expect_complete_journal(records);
+  // A failed scan's alarm carries the scanner's reason into the journal.
+  if (c.fault == "scan_failed" && !harmless(c.fault, c.phase)) {
+    bool with_reason = false;
+    for (const auto& rec : records)
+      with_reason = with_reason || (rec.type == app::RecordType::Alarm &&
+                                    std::string(rec.text) == "SCAN_FAILED: injected scan failure (simulator)");
+    EXPECT_TRUE(with_reason) << "no SCAN_FAILED record with the scanner's reason";
+  }
   std::filesystem::remove_all(dir);
 }
 
