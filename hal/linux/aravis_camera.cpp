@@ -157,8 +157,21 @@ void AravisCamera::close() {
   session_ = {};
 }
 
+// A buffer already in the stream's output queue answers no trigger of ours: a
+// late frame of an earlier trigger (its pose is not this scan's), or a buffer
+// Aravis 0.8's packet-socket receiver handed back unfilled (status CLEARED)
+// for the unfiltered loopback packets it caught before its BPF filter was
+// attached. All go back to the input queue before the trigger.
+void AravisCamera::drain_stale_buffers() {
+  for (ArvBuffer* b = arv_stream_try_pop_buffer(stream(stream_)); b != nullptr;
+       b = arv_stream_try_pop_buffer(stream(stream_)))
+    arv_stream_push_buffer(stream(stream_), b);
+}
+
 CameraFault AravisCamera::trigger() {
   if (camera_ == nullptr) return fail(CameraFault::Lost, "camera not open");
+  release_frame();
+  drain_stale_buffers();
   GError* e = nullptr;
   arv_camera_software_trigger(cam(camera_), &e);
   if (e) return fail(CameraFault::Lost, "TriggerSoftware: " + take(e));
@@ -173,6 +186,10 @@ CameraFault AravisCamera::wait_frame(Nanos wait, scan3d::FrameView& out, bool& g
   if (b == nullptr) return CameraFault::None;
   read_stream_counters();
   const ArvBufferStatus st = arv_buffer_get_status(b);
+  if (st == ARV_BUFFER_STATUS_CLEARED) {  // never filled (see drain_stale_buffers): not a frame, keep waiting
+    arv_stream_push_buffer(stream(stream_), b);
+    return CameraFault::None;
+  }
   if (st != ARV_BUFFER_STATUS_SUCCESS) {
     arv_stream_push_buffer(stream(stream_), b);
     const char* why = st == ARV_BUFFER_STATUS_MISSING_PACKETS   ? "missing packets after resend requests"

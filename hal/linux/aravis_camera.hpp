@@ -39,7 +39,7 @@ struct AravisCameraOptions {
   std::string address;       // IPv4 address (one of the two, serial first)
   std::string pixel_format;  // "Coord3D_ABC32f", "Coord3D_C16", or empty: as the camera is
   double exposure_us = 0;    // 0: as the camera is
-  int buffers = 3;
+  int buffers = 8;           // stray buffers Aravis hands back unfilled must not starve a frame
   std::uint32_t packet_timeout_us = 20'000;
   std::uint32_t frame_retention_us = 200'000;
 };
@@ -64,6 +64,7 @@ class AravisCamera final : public Camera3d {
  private:
   CameraFault fail(CameraFault f, const std::string& why);
   void read_stream_counters();
+  void drain_stale_buffers();
 
   AravisCameraOptions opt_;
   void* camera_ = nullptr;  // ArvCamera*; GLib types stay out of this header

@@ -134,7 +134,7 @@ TEST(GenicamLoopback, IncompleteFrameFailsAndCountsMissingPackets) {
   ASSERT_EQ(r.scan(), hal::ScanState::Ready) << r.scanner->reason();
   const auto before = r.scanner->status();
   const auto frames_before = r.camera->frames();
-  r.camera->set_lost_packet_ratio(0.2);  // and the fake camera ignores resend requests
+  r.camera->set_lost_packet_ratio(0.5);  // every frame short (29 packets), and the fake camera ignores resends
   ASSERT_EQ(r.scan(), hal::ScanState::Failed);
   EXPECT_EQ(r.scanner->last_error(), drivers::GenicamError::Incomplete) << r.scanner->reason();
   const auto st = r.scanner->status();
