@@ -2,6 +2,7 @@
 
 #include "app/simulation/report_observer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -102,6 +103,11 @@ struct SimCell::Impl {
     }
   }
 
+  // The master's timeout against the in-process server (see build()).
+  [[nodiscard]] int lockstep_response_timeout_ms() const {
+    return std::max(cfg.valve_terminal.response_timeout_ms, 1000);
+  }
+
   void build() {
     period = hal::ms_to_ns(cfg.timing.control_period_ms);
     if (!opt.out_dir.empty()) std::filesystem::create_directories(opt.out_dir);
@@ -109,6 +115,11 @@ struct SimCell::Impl {
     if (opt.valve_terminal == SimValveTerminal::Tcp) {
       sim::VtServerOptions so;
       so.external_time = true;
+      // Lockstep: the model runs on simulated time, so the master's wall-clock
+      // timeout only has to tell a dead server from a busy machine (a loaded
+      // test runner starves the server thread for tens of ms). The injected
+      // slow_responses fault stays longer than that timeout.
+      so.slow_response = hal::ms_to_ns(4 * lockstep_response_timeout_ms());
       server = std::make_unique<sim::ValveTerminalServer>(cfg.valve_terminal.map, so);
       auto port = server->start();
       if (!port) throw std::runtime_error("cannot start the valve-terminal simulator on 127.0.0.1");
@@ -130,7 +141,9 @@ struct SimCell::Impl {
       lo.reconnect_max = hal::ms_to_ns(cfg.valve_terminal.reconnect_max_ms);
       master = std::make_unique<hal::LibmodbusMaster>(lo, clock);
     }
-    vt = std::make_unique<drivers::ValveTerminal>(*master, cfg.valve_terminal, cfg.carcass_id, clock);
+    config::ValveTerminalConfig vt_cfg = cfg.valve_terminal;
+    if (opt.valve_terminal == SimValveTerminal::Tcp) vt_cfg.response_timeout_ms = lockstep_response_timeout_ms();
+    vt = std::make_unique<drivers::ValveTerminal>(*master, vt_cfg, cfg.carcass_id, clock);
     if (auto r = vt->configure(); !r) throw std::runtime_error(std::string(r.error().message()));
     // Robots on the virtual bus: endpoints 0/1 the controller's links, 2/3 the robots.
     auto scfg = sim::RobotSimConfig::scanning(cfg);

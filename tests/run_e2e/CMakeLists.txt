@@ -9,6 +9,9 @@ target_compile_definitions(run_e2e_test PRIVATE OVICUT_BINARY="$<TARGET_FILE:ovi
 add_dependencies(run_e2e_test ovicut)
 # The same with transport = "genicam" against the GigE Vision camera simulator
 # on 127.0.0.1 (GVCP port 3956: the lock gvcp_127_0_0_1, tests/genicam_scanner).
+# It runs alone (RUN_SERIAL): the controller, the plant and a camera that
+# renders every frame need the runner's two cores, and beside another heavy
+# case in the sanitizer build it lost the valve terminal (a CI run).
 add_executable(run_e2e_genicam_test run_e2e_genicam_test.cpp run_plant.cpp)
 target_link_libraries(run_e2e_genicam_test PRIVATE ovicut_app_sim GTest::gtest GTest::gtest_main ovicut_warnings
   ovicut_sanitize)
@@ -17,4 +20,4 @@ target_compile_definitions(run_e2e_genicam_test PRIVATE OVICUT_BINARY="$<TARGET_
   OVICUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(run_e2e_genicam_test ovicut)
 gtest_discover_tests(run_e2e_genicam_test DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS sim RESOURCE_LOCK gvcp_127_0_0_1 TIMEOUT 300)
+  PROPERTIES LABELS sim RESOURCE_LOCK gvcp_127_0_0_1 RUN_SERIAL TRUE TIMEOUT 300)

@@ -19,7 +19,7 @@ TEST(RunE2EGenicam, OneCarcassScannedThroughGigEVision) {
   const auto dir = std::filesystem::temp_directory_path() / ("ovicut-run-e2e-genicam-" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  const auto sim_cfg = config::load_embedded_sim();
+  const auto sim_cfg = test::with_loaded_runner_timing(config::load_embedded_sim());
   test::RunPlant plant(sim_cfg, 4.0, 11);
   plant.start();
   plant.start_camera("OVCE2E01");
@@ -57,7 +57,8 @@ TEST(RunE2EGenicam, OneCarcassScannedThroughGigEVision) {
       },
       240s))
       << "status: " << test::file_text(cfg.paths.status) << "\nrun log:\n"
-      << test::file_text(run_log);
+      << test::file_text(run_log) << "\njournal's end:\n"
+      << test::file_tail(cfg.paths.journal, 60);
   const auto s = *status();
   EXPECT_EQ(s.carcasses_completed, 1u) << test::file_text(run_log);
   EXPECT_EQ(s.cuts_done, 7u);

@@ -25,7 +25,7 @@ class RunE2E : public ::testing::Test {
                                                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
-    sim_cfg_ = config::load_embedded_sim();
+    sim_cfg_ = test::with_loaded_runner_timing(config::load_embedded_sim());
   }
   void TearDown() override {
     run_.reset();

@@ -44,18 +44,49 @@ struct RunRigPorts {
   std::uint16_t valve_terminal = 0, scan_link = 0, cut_link = 0, scanner = 0;
 };
 
+// The link timeouts of these tests. The controller, the plant and the camera
+// share a test runner's two cores with other tests, in a sanitizer build too.
+// A thread there can wait hundreds of milliseconds for a core, and with the
+// shipped 50 ms Modbus timeout and 100 ms staleness one such wait held the
+// cell with VALVE_TERMINAL_LOST (a CI run, the GigE Vision case). The cases
+// test the transports end to end, not how fast a loss is seen. The drivers'
+// own tests check that timing on an injected clock. Both sides of a link get
+// the same figures: the plant (with_loaded_runner_timing) and the file
+// (run_config_text).
+struct LoadedRunnerTiming {
+  static constexpr int vt_response_timeout_ms = 1000;
+  static constexpr int vt_stale_ms = 2000;
+  static constexpr int link_heartbeat_timeout_ms = 2000;
+  static constexpr int link_ack_timeout_ms = 1000;
+};
+
+inline config::CellConfig with_loaded_runner_timing(config::CellConfig c) {
+  c.valve_terminal.response_timeout_ms = LoadedRunnerTiming::vt_response_timeout_ms;
+  c.valve_terminal.stale_ms = LoadedRunnerTiming::vt_stale_ms;
+  for (auto* l : {&c.scan_link, &c.cut_link}) {
+    l->heartbeat_timeout_ms = LoadedRunnerTiming::link_heartbeat_timeout_ms;
+    l->ack_timeout_ms = LoadedRunnerTiming::link_ack_timeout_ms;
+  }
+  return c;
+}
+
 // The shipped simulator configuration, pointed at the plant and at dir, with
-// short holds and dwells so that one carcass takes seconds, not minutes.
+// short holds and dwells so that one carcass takes seconds, not minutes, and
+// the link timeouts above.
 inline std::string run_config_text(const std::string& dir, const RunRigPorts& p) {
   std::ifstream in(std::string(OVICUT_SOURCE_DIR) + "/config/cell.sim.toml");
   std::stringstream ss;
   ss << in.rdbuf();
   std::string t = ss.str();
   t = set_key(t, "valve_terminal", "port", std::to_string(p.valve_terminal));
+  t = set_key(t, "valve_terminal", "response_timeout_ms", std::to_string(LoadedRunnerTiming::vt_response_timeout_ms));
+  t = set_key(t, "valve_terminal", "stale_ms", std::to_string(LoadedRunnerTiming::vt_stale_ms));
   for (const auto& [link, port] : {std::pair{"scan_link", p.scan_link}, std::pair{"cut_link", p.cut_link}}) {
     t = set_key(t, link, "transport", quoted("udp"));
     t = set_key(t, link, "udp_local", quoted("127.0.0.1:0"));
     t = set_key(t, link, "udp_remote", quoted("127.0.0.1:" + std::to_string(port)));
+    t = set_key(t, link, "heartbeat_timeout_ms", std::to_string(LoadedRunnerTiming::link_heartbeat_timeout_ms));
+    t = set_key(t, link, "ack_timeout_ms", std::to_string(LoadedRunnerTiming::link_ack_timeout_ms));
   }
   t = set_key(t, "scanner", "transport", quoted("tcp"));
   t = set_key(t, "scanner", "address", quoted("127.0.0.1:" + std::to_string(p.scanner)));
@@ -183,6 +214,17 @@ inline std::string file_text(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// The last n lines of a text file (the journal), for a failure's message.
+inline std::string file_tail(const std::string& path, std::size_t n) {
+  const std::string t = file_text(path);
+  std::size_t at = t.size();
+  for (std::size_t k = 0; k <= n && at > 0; ++k) {  // the file ends with a newline: n + 1 of them
+    const auto nl = t.rfind('\n', at - 1);
+    at = nl == std::string::npos ? 0 : nl;
+  }
+  return t.substr(at);
 }
 
 }  // namespace ovicut::test
