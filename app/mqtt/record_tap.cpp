@@ -77,14 +77,19 @@ void RecordTap::on_record(const app::JournalRecord& r) {
       break;
     }
     case RecordType::Alarm: {
+      // The journal's text: "CODE: reason rule=ID", each part optional.
       const std::string t = text_of(r);
       const auto rule = t.find(" rule=");
+      const auto colon = t.find(": ");
+      const std::string reason =
+          colon == std::string::npos || colon > rule ? std::string() : t.substr(colon + 2, rule - colon - 2);
       nlohmann::json m = {
           {"event", "raised"},
           {"code", alarm_code(r.code)},
           {"text", r.code < app::kAlarmCodeCount ? app::alarm_info(static_cast<app::AlarmCode>(r.code)).operator_text
                                                  : t.c_str()},
           {"rule", rule == std::string::npos ? std::string() : t.substr(rule + 6)},
+          {"reason", reason},
           {"detail", r.a},
           {"time", iso8601_ms(r.wall_ns)},
           {"carcass_id", r.carcass_id}};

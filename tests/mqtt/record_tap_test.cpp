@@ -78,6 +78,7 @@ TEST(MqttRecordTap, OneCycleRecordPerCarcassAndAlarmEvents) {
   EXPECT_EQ(msgs[0]["event"], "raised");
   EXPECT_EQ(msgs[0]["code"], "PRESSURE_LOW");
   EXPECT_EQ(msgs[0]["rule"], "I7");
+  EXPECT_EQ(msgs[0]["reason"], "");
   EXPECT_EQ(msgs[1]["event"], "acknowledged");
   EXPECT_EQ(msgs[1]["code"], "PRESSURE_LOW");
   EXPECT_EQ(t[2], "p/a/l/c/cycles");
@@ -93,6 +94,37 @@ TEST(MqttRecordTap, OneCycleRecordPerCarcassAndAlarmEvents) {
   EXPECT_EQ(c["cuts"], nlohmann::json::array({3}));
   EXPECT_EQ(c["calibration_date"], "2026-12-01T00:00:00Z");
   EXPECT_EQ(c["seq"], 3);
+}
+
+// The device's reason between the code and the rule, each part optional:
+// the journal writes "CODE: reason rule=ID" (cell_journal.cpp).
+TEST(MqttRecordTap, AlarmCarriesTheDevicesReason) {
+  const std::string dir = test::make_temp_dir("tap-reason");
+  mqtt::Outbox o(dir + "/o", 100, "p/alarms");
+  ASSERT_TRUE(o.open(nullptr));
+  config::MqttConfig m;
+  m.site = "p";
+  m.area = "a";
+  m.line = "l";
+  m.cell = "c";
+  const auto topics = mqtt::Topics::of(m);
+  mqtt::RecordTap tap(o, topics, "2026-12-01T00:00:00Z");
+  const char* texts[] = {"SCAN_FAILED: incomplete frame: 3 of 137 packets missing",
+                         "CLAMP_TIMEOUT: clamp 2: no end switch rule=I7", "GUARD_OPEN rule=I1"};
+  for (const char* t : texts) {
+    auto a = rec(app::RecordType::Alarm, 3, 1000, t);
+    a.code = static_cast<std::uint16_t>(app::AlarmCode::ScanFailed);
+    tap.on_record(a);
+  }
+  tap.on_synced();  // published once the journal has them on disk
+  const auto msgs = drain(o);
+  ASSERT_EQ(msgs.size(), 3u);
+  EXPECT_EQ(msgs[0]["reason"], "incomplete frame: 3 of 137 packets missing");
+  EXPECT_EQ(msgs[0]["rule"], "");
+  EXPECT_EQ(msgs[1]["reason"], "clamp 2: no end switch");
+  EXPECT_EQ(msgs[1]["rule"], "I7");
+  EXPECT_EQ(msgs[2]["reason"], "");
+  EXPECT_EQ(msgs[2]["rule"], "I1");
 }
 
 // An alarm the status listed and lists no more: "cleared" into the outbox,
