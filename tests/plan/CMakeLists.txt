@@ -48,3 +48,11 @@ ovicut_test(plan_metamorphic_test
   SOURCES plan_metamorphic_test.cpp
   LINKS ovicut_app ovicut_sim
   LABELS sim)
+
+# The error budget through a solved calibration: one carcass per family
+# planned with the true and with a solved X, Y (the full run and the
+# calibration-noise sweep: docs/planning.md, "Error budget").
+ovicut_test(plan_calib_budget_test
+  SOURCES plan_calib_budget_test.cpp
+  LINKS ovicut_app ovicut_sim
+  LABELS sim)

@@ -33,59 +33,82 @@ inline sim::CarcassModel carcass_of(int family, std::uint64_t seed) {
   return family == 1 ? sim::CarcassModel::random(seed) : sim::CarcassModel::random_family2(seed);
 }
 
-inline AccuracySample measure(int family, std::uint64_t seed, double noise_mm) {
+// What a plan says ({O2}, mm): the landmarks and the heights of cuts 1, 3..7.
+struct PlanFigures {
+  double z_neck = 0, z_foreleg = 0, z_hindleg = 0;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  std::array<double, 6> plane_z{};
+};
+
+// Plans the scans of `carcass` merged with the calibration X, Y (geometry
+// only, no reach check) and measures the plan against the truth t; fills
+// `figures` with what the plan says when given. The caller sets family,
+// seed and noise.
+inline AccuracySample plan_and_measure(const config::CellConfig& cfg, const sim::CarcassModel& carcass,
+                                       const sim::CarcassTruth& t, const sim::ScanSet& set, const Pose& X,
+                                       const Pose& Y, PlanFigures* figures = nullptr) {
   AccuracySample s;
-  s.family = family;
-  s.noise_mm = noise_mm;
-  s.seed = seed;
-  config::CellConfig cfg = sim_config();
-  cfg.sim.scanner_noise_mm = noise_mm;
-  plan::PlanParams prm = app::plan_params_from_config(cfg, cfg.sim.true_Y);
+  plan::PlanParams prm = app::plan_params_from_config(cfg, Y);
   prm.check_reach = false;  // geometry only: reach is plan_reach_test's
-  const sim::CarcassModel carcass = carcass_of(family, seed);
-  auto truth = sim::visible_truth(cfg, carcass);
-  if (!truth) {
-    s.refused = true;
-    s.reason = "truth: " + truth.error();
-    return s;
-  }
-  const sim::CarcassTruth& t = truth->truth;
   auto planner = std::make_unique<plan::Planner>(prm);
   cloud::VoxelGrid grid;
   grid.reserve(prm.max_voxels, static_cast<float>(prm.voxel_mm));
-  sim::ScanSet set;
-  if (auto r = sim::simulate_scans(cfg, carcass, seed, set); !r) {
-    s.refused = true;
-    s.reason = "scans: " + r.error();
-    return s;
-  }
-  const std::size_t in = merge_set(cfg, set, grid);
+  const std::size_t in = merge_set(cfg, set, X, Y, grid);
   planner->prepare(grid);
   auto res = planner->plan(in);
   if (!res) {
     s.refused = true;
     s.reason = res.error().message.data();
+    if (std::getenv("OVICUT_ACCURACY_VERBOSE")) std::printf("refused: %s\n", s.reason.c_str());
     return s;
   }
   const plan::Plan& p = **res;
   const auto& L = p.landmarks;
   if (std::getenv("OVICUT_ACCURACY_VERBOSE"))
     std::printf(
-        "family %d seed %llu noise %.1f: dz_neck %+.2f dz_foreleg %+.2f (tips %+.2f %+.2f) dz_hindleg %+.2f "
+        "dz_neck %+.2f dz_foreleg %+.2f (tips %+.2f %+.2f) dz_hindleg %+.2f "
         "centre %+.2f %+.2f\n",
-        family, static_cast<unsigned long long>(seed), noise_mm, L.z_neck - t.z_neck, L.z_foreleg - t.z_foreleg,
-        L.foreleg_tip[0].z() - t.foreleg_tip[0].z(), L.foreleg_tip[1].z() - t.foreleg_tip[1].z(),
-        L.z_hindleg - t.z_hindleg, L.centre.x() - t.centre.x(), L.centre.y() - t.centre.y());
+        L.z_neck - t.z_neck, L.z_foreleg - t.z_foreleg, L.foreleg_tip[0].z() - t.foreleg_tip[0].z(),
+        L.foreleg_tip[1].z() - t.foreleg_tip[1].z(), L.z_hindleg - t.z_hindleg, L.centre.x() - t.centre.x(),
+        L.centre.y() - t.centre.y());
   s.landmark = {std::abs(L.z_neck - t.z_neck), std::abs(L.z_foreleg - t.z_foreleg), std::abs(L.z_hindleg - t.z_hindleg),
                 (L.centre - t.centre.head<2>()).norm()};
   std::array<double, 6> zt{};
   zt[0] = t.z_neck + cfg.cutting.neck_ratio * (t.z_foreleg - t.z_neck);
   for (std::size_t i = 0; i < 5; ++i) zt[i + 1] = t.z_foreleg + cfg.cutting.ratios[i] * (t.z_hindleg - t.z_foreleg);
   const std::array<int, 6> ids{1, 3, 4, 5, 6, 7};
-  for (std::size_t k = 0; k < 6; ++k)
-    s.plane[k] = std::abs(p.cuts[static_cast<std::size_t>(ids[k] - 1)].plane_point.z() - zt[k]);
+  std::array<double, 6> zp{};
+  for (std::size_t k = 0; k < 6; ++k) {
+    zp[k] = p.cuts[static_cast<std::size_t>(ids[k] - 1)].plane_point.z();
+    s.plane[k] = std::abs(zp[k] - zt[k]);
+  }
   for (std::size_t c = 0; c < p.cuts.size(); ++c)
     for (const auto& w : p.cuts[c].waypoints) s.surf[c] = std::max(s.surf[c], carcass.distance_to_surface(w.p));
+  if (figures) *figures = PlanFigures{L.z_neck, L.z_foreleg, L.z_hindleg, L.centre, zp};
+  return s;
+}
+
+inline AccuracySample measure(int family, std::uint64_t seed, double noise_mm) {
+  AccuracySample s;
+  config::CellConfig cfg = sim_config();
+  cfg.sim.scanner_noise_mm = noise_mm;
+  const sim::CarcassModel carcass = carcass_of(family, seed);
+  auto truth = sim::visible_truth(cfg, carcass);
+  sim::ScanSet set;
+  if (!truth) {
+    s.refused = true;
+    s.reason = "truth: " + truth.error();
+  } else if (auto r = sim::simulate_scans(cfg, carcass, seed, set); !r) {
+    s.refused = true;
+    s.reason = "scans: " + r.error();
+  } else {
+    if (std::getenv("OVICUT_ACCURACY_VERBOSE"))
+      std::printf("family %d seed %llu noise %.1f: ", family, static_cast<unsigned long long>(seed), noise_mm);
+    s = plan_and_measure(cfg, carcass, truth->truth, set, cfg.sim.true_X, cfg.sim.true_Y);
+  }
+  s.family = family;
+  s.noise_mm = noise_mm;
+  s.seed = seed;
   return s;
 }
 

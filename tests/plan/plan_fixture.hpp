@@ -17,16 +17,21 @@ inline const config::CellConfig& sim_config() {
   return cfg;
 }
 
-// Merges a ScanSet with the true X and Y of the sim into grid; returns points in.
-inline std::size_t merge_set(const config::CellConfig& cfg, const sim::ScanSet& set, cloud::VoxelGrid& grid) {
+// Merges a ScanSet with a calibration X, Y into grid; returns points in.
+inline std::size_t merge_set(const config::CellConfig& cfg, const sim::ScanSet& set, const Pose& X, const Pose& Y,
+                             cloud::VoxelGrid& grid) {
   grid.clear();
   cloud::MergeCounts counts;
   cloud::CropSet crop;
   app::crop_set_from_config(cfg, crop);
   for (std::size_t i = 0; i < set.clouds.size(); ++i)
-    cloud::merge_carcass_scan(cfg.sim.true_Y, set.flange[i], cfg.sim.true_X, crop, set.clouds[i].points(), grid,
-                              counts);
+    cloud::merge_carcass_scan(Y, set.flange[i], X, crop, set.clouds[i].points(), grid, counts);
   return counts.in;
+}
+
+// The same with the true X and Y of the sim.
+inline std::size_t merge_set(const config::CellConfig& cfg, const sim::ScanSet& set, cloud::VoxelGrid& grid) {
+  return merge_set(cfg, set, cfg.sim.true_X, cfg.sim.true_Y, grid);
 }
 
 }  // namespace ovicut::test
