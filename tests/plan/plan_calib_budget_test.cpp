@@ -290,23 +290,33 @@ INSTANTIATE_TEST_SUITE_P(Families, PlanCalibBudget, ::testing::Values(1, 2),
 // Outside CI (OVICUT_BUDGET_SEEDS set): how the plan error grows with the
 // calibration noise, the configured pose noise times 1, 2, 3 and 10. Nothing
 // asserted but that every carcass was planned: the numbers go to the docs.
-TEST(PlanCalibBudgetSweep, ErrorGrowsWithTheCalibrationNoise) {
-  if (!std::getenv("OVICUT_BUDGET_SEEDS")) GTEST_SKIP() << "the sweep runs with OVICUT_BUDGET_SEEDS set";
-  const int n = env_int("OVICUT_BUDGET_SEEDS", kCiSeeds);
-  const std::vector<double> scales{1.0, 2.0, 3.0, 10.0};
-  std::vector<std::vector<BudgetSample>> by_scale(scales.size());
-  for (int family = 1; family <= 2; ++family)
-    for (int i = 0; i < n; ++i) {
-      const auto v = measure_budget(family, seed_of(family, i), scales);
-      for (std::size_t k = 0; k < scales.size(); ++k) {
-        EXPECT_TRUE(v[k].failed.empty()) << v[k].failed;
-        by_scale[k].push_back(v[k]);
+// Registered only when asked for, so that ctest never lists it as skipped.
+class CalibNoiseSweep : public ::testing::Test {
+ public:
+  void TestBody() override {
+    const int n = env_int("OVICUT_BUDGET_SEEDS", kCiSeeds);
+    const std::vector<double> scales{1.0, 2.0, 3.0, 10.0};
+    std::vector<std::vector<BudgetSample>> by_scale(scales.size());
+    for (int family = 1; family <= 2; ++family)
+      for (int i = 0; i < n; ++i) {
+        const auto v = measure_budget(family, seed_of(family, i), scales);
+        for (std::size_t k = 0; k < scales.size(); ++k) {
+          EXPECT_TRUE(v[k].failed.empty()) << v[k].failed;
+          by_scale[k].push_back(v[k]);
+        }
       }
-    }
-  for (std::size_t k = 0; k < scales.size(); ++k)
-    print_budget(("both families, calibration noise " + std::to_string(static_cast<int>(scales[k])) + "x").c_str(),
-                 by_scale[k]);
-}
+    for (std::size_t k = 0; k < scales.size(); ++k)
+      print_budget(("both families, calibration noise " + std::to_string(static_cast<int>(scales[k])) + "x").c_str(),
+                   by_scale[k]);
+  }
+};
+
+[[maybe_unused]] const bool kSweepRegistered = [] {
+  if (std::getenv("OVICUT_BUDGET_SEEDS") != nullptr)
+    ::testing::RegisterTest("PlanCalibBudgetSweep", "ErrorGrowsWithTheCalibrationNoise", nullptr, nullptr, __FILE__,
+                            __LINE__, []() -> ::testing::Test* { return new CalibNoiseSweep; });
+  return true;
+}();
 
 }  // namespace
 }  // namespace ovicut
