@@ -349,6 +349,12 @@ void Cell::step_cycle(hal::Nanos now) {
       }
       if (!in_carcass_) {
         set_phase(Phase::WaitCarcass, now);
+      } else if (cuts_done_ > 0 && cuts_done_ >= planner_.cut_count()) {
+        // Held after its last cut: nothing is left to scan or cut. Clamping
+        // a cut carcass again and scanning it would cost a whole scan and
+        // find pieces, not a carcass. The blade is sterilised again (a held
+        // dwell does not count), then the clamps open.
+        set_phase(Phase::CutterPark, now);
       } else if (clamps_.all_closed() && clamps_.pressure_ok()) {
         // Whatever happened during the hold, the carcass is scanned again.
         planner_.acknowledge();

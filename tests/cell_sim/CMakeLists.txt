@@ -1,5 +1,5 @@
 # Hardware-in-the-loop tests of the whole cell on virtual buses.
-ovicut_test(cell_sim_cycle_test SOURCES full_cycle_test.cpp cycle_timing_test.cpp LINKS ovicut_app_sim LABELS sim)
+ovicut_test(cell_sim_cycle_test SOURCES full_cycle_test.cpp cycle_timing_test.cpp sterilise_interrupted_test.cpp LINKS ovicut_app_sim LABELS sim)
 ovicut_test(cell_sim_fault_test SOURCES fault_matrix_test.cpp LINKS ovicut_app_sim LABELS sim)
 ovicut_test(cell_sim_alloc_test SOURCES cycle_alloc_test.cpp LINKS ovicut_app_sim ovicut_test_support LABELS sim)
 ovicut_test(cell_sim_recovery_test SOURCES crash_recovery_test.cpp LINKS ovicut_app_sim LABELS sim)
