@@ -8,6 +8,7 @@ void DensityFilter::reserve(std::size_t max_points, float cell_mm) {
   cells_.reserve(max_points, cell_mm);
   cell_of_point_.reserve(max_points);
   nsum_.reserve(max_points);
+  kept_.reserve(max_points);
 }
 
 std::size_t DensityFilter::filter(std::span<const Point> in, int min_neighbours, PointCloud& out) {
@@ -32,13 +33,17 @@ std::size_t DensityFilter::filter(std::span<const Point> in, int min_neighbours,
   }
   const auto need = static_cast<std::uint32_t>(min_neighbours < 1 ? 1 : min_neighbours);
   std::size_t removed = in.size() - n;
+  kept_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t c = cell_of_point_[i];
     if (c == VoxelGrid::kNone) {  // did not fit in the grid: no evidence, drop
       ++removed;
       continue;
     }
-    if (nsum_[c] >= need && out.push_back(in[i])) continue;
+    if (nsum_[c] >= need && out.push_back(in[i])) {
+      kept_[i] = 1;
+      continue;
+    }
     ++removed;
   }
   return removed;

@@ -36,11 +36,14 @@ class DensityFilter {
   // Writes the kept points of `in` to `out` (cleared first; as many as fit).
   // Returns the number removed.
   std::size_t filter(std::span<const Point> in, int min_neighbours, PointCloud& out);
+  // Per point of the last filter()'s input: 1 kept, 0 removed.
+  [[nodiscard]] std::span<const std::uint8_t> kept() const { return kept_; }
 
  private:
   VoxelGrid cells_;
   std::vector<std::uint32_t> cell_of_point_;  // per input point: its cell's index in cells_, or kNone
   std::vector<std::uint32_t> nsum_;           // per cell of cells_: the 27-cell sum
+  std::vector<std::uint8_t> kept_;            // per input point
 };
 
 }  // namespace ovicut::cloud

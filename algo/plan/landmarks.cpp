@@ -7,8 +7,8 @@
 namespace ovicut::plan {
 namespace {
 
-constexpr std::size_t kTipRank = 4;  // the largest distance: the 4th farthest point (a lone speck does not set it)
-constexpr double kEndBandMm = 1.0;   // support of z_neck / z_hindleg: points within this of the extreme
+constexpr std::size_t kTipRank = ForelegTipFinder::kTipRank;
+constexpr double kEndBandMm = 1.0;  // support of z_neck / z_hindleg: points within this of the extreme
 
 struct Moments {
   double w = 0;
@@ -37,6 +37,14 @@ PlanError unsupported(const char* what, const LandmarkSupport& s, const char* wh
 
 Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
                                               const PlanParams& prm) {
+  ForelegTipFinder tips;
+  tips.reserve(ForelegTipFinder::kMaxCandidates);
+  return find_landmarks(cloud, area, prm, TipCloud{cloud, {}}, tips);
+}
+
+Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
+                                              const PlanParams& prm, const TipCloud& tip_cloud,
+                                              ForelegTipFinder& tips) {
   if (cloud.size() < 100)
     return unexpected(make_error(PlanErrorCode::EmptyCloud, "empty cloud: %zu points after filtering", cloud.size()));
   Landmarks lm;
@@ -116,16 +124,18 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
                                    s == 0 ? "low-y" : "high-y", reach, need));
   }
   for (std::size_t s = 0; s < 2; ++s) {
-    const double band = far[s].back() - prm.tip_band_mm;
-    Moments tip;
-    for (const auto& p : cloud) {
-      if (p.z() < z_neck || p.z() > top) continue;
-      const Eigen::Vector2d d = p.head<2>().cast<double>() - c;
-      if ((d.y() < 0 ? 0u : 1u) != s || d.norm() < band) continue;
-      tip.add(p.cast<double>(), area.weight(p));
-    }
-    lm.foreleg_tip[s] = tip.mean();
-    lm.support[2 + s] = LandmarkSupport{tip.n, tip.sd_z()};
+    TipEstimate tip;
+    const TipStatus st = tips.find(tip_cloud, c, z_neck, top, static_cast<int>(s), far[s].back(), prm.tip_band_mm, tip);
+    static constexpr std::array<const char*, 2> kSide{"low-y", "high-y"};
+    if (st == TipStatus::TooManyCandidates)
+      return unexpected(make_error(PlanErrorCode::LandmarkUnsupported,
+                                   "foreleg tip on the %s side not supported: more than %zu points near its end",
+                                   kSide[s], tips.capacity()));
+    if (st != TipStatus::Ok)
+      return unexpected(make_error(PlanErrorCode::LandmarkUnsupported,
+                                   "foreleg tip on the %s side not supported: no surface patch at its end", kSide[s]));
+    lm.foreleg_tip[s] = tip.tip;
+    lm.support[2 + s] = LandmarkSupport{tip.points, tip.sd_z};
   }
   lm.z_foreleg = 0.5 * (lm.foreleg_tip[0].z() + lm.foreleg_tip[1].z());
   // Support: enough points under each tip and at the neck's end (the

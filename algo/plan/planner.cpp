@@ -29,6 +29,7 @@ Planner::Planner(const PlanParams& prm) : prm_(prm) {
   filter_.reserve(prm.max_voxels, static_cast<float>(2 * prm.voxel_mm));
   area_.reserve(prm.max_voxels / kVoxelsPerAreaCell, static_cast<float>(prm.voxel_mm),
                 static_cast<float>(kAreaCellVoxels * prm.voxel_mm));
+  tips_.reserve(ForelegTipFinder::kMaxCandidates);
   const std::size_t slab_cap = std::min(kMaxSlabPoints, prm.max_voxels);
   for (auto& s : slabs_) s.reserve(slab_cap);
   tracer_.reserve(slab_cap, kMaxNodes, prm.max_waypoints_per_cut);
@@ -143,7 +144,7 @@ Expected<const Plan*, PlanError> Planner::plan(std::size_t points_in) {
   }
   const auto pts = filtered_.points();
   area_.build(pts);
-  auto lm = find_landmarks(pts, area_, prm_);
+  auto lm = find_landmarks(pts, area_, prm_, TipCloud{voxels_.points(), filter_.kept()}, tips_);
   if (!lm) return unexpected(lm.error());
   plan_.landmarks = *lm;
   Landmarks& L = plan_.landmarks;

@@ -34,7 +34,6 @@ struct Case {
 
 // The goals, and the measured numbers: docs/planning.md.
 constexpr double kLandmarkMm = 1.0, kPlaneMm = 1.0, kPathMm = 1.5;
-constexpr double kFamily2ForelegMm = 1.3;
 
 class PlanAccuracy : public ::testing::TestWithParam<Case> {};
 
@@ -77,11 +76,7 @@ TEST_P(PlanAccuracy, WithinTheSpecOrRefusedWithAReason) {
       EXPECT_FALSE(s.reason.empty());
       continue;
     }
-    // Family 2's z_foreleg misses the 1 mm goal (1.03 mm on this CI seed at
-    // 0.3 mm noise, 1.27 mm on seed 5075 at 0.1 mm: docs/planning.md): the
-    // measured bound is asserted there, an open defect.
-    for (std::size_t k = 0; k < 3; ++k)
-      EXPECT_LE(s.landmark[k], k == 1 && c.family == 2 ? kFamily2ForelegMm : kLandmarkMm) << "landmark " << k;
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_LE(s.landmark[k], kLandmarkMm) << "landmark " << k;
     for (std::size_t k = 0; k < 6; ++k) EXPECT_LE(s.plane[k], kPlaneMm) << "plane " << k;
     for (std::size_t k = 0; k < 7; ++k) EXPECT_LE(s.surf[k], kPathMm) << "cut " << k + 1;
   }

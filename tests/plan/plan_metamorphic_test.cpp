@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <random>
@@ -16,18 +17,19 @@ namespace {
 
 // The goal (docs/planning.md) is 0.5 mm for every relation. Reversed scan order,
 // strays and holes meet it. Moving the cloud (translate and yaw) and dropping
-// half the points do not yet (measured, docs/planning.md): the centre line
-// moves by up to 2.1 mm (area cells on the fixed grid), z_foreleg by up to
-// 0.7 mm, a horizontal path's end by up to 4.5 mm (the end cell), and cut 2,
-// which follows the nearest surface points of a straight line, by tens of
-// mm. Those two relations assert the measured bounds below, not the goal.
+// half the points meet it for the landmark heights and cut planes (measured,
+// docs/planning.md: at most 0.22 and 0.33 mm), not yet for the centre line
+// (up to 2.1 mm: the area cells sit on a fixed grid), a horizontal path's
+// end (up to 5.2 mm: the end cell) or cut 2, which follows the nearest
+// surface points of a straight line (tens of mm). Those relations assert
+// the measured bounds below for the centre line and the paths.
 constexpr double kTolMm = 0.5;
 struct Bounds {
   double height = kTolMm, centre = kTolMm, path = 1.0;
   bool cut2 = true;  // compare cut 2's waypoints too
 };
 constexpr Bounds kGoal{};
-constexpr Bounds kMeasured{1.0, 3.0, 5.0, false};
+constexpr Bounds kMeasured{kTolMm, 3.0, 6.0, false};
 
 struct Fixture {
   config::CellConfig cfg = test::sim_config();
@@ -77,6 +79,16 @@ void expect_same(const plan::Plan& a, const plan::Plan& b, const Pose& T, const 
   const double tol = bd.height;
   const auto& A = a.landmarks;
   const auto& B = b.landmarks;
+  {
+    // the measured deviations, for docs/planning.md
+    const Vec3 cm = T.apply(Vec3(A.centre.x(), A.centre.y(), 0));
+    double planes = 0;
+    for (std::size_t k = 0; k < a.cuts.size(); ++k)
+      if (k != 1) planes = std::max(planes, std::abs(a.cuts[k].plane_point.z() - b.cuts[k].plane_point.z()));
+    std::printf("deviation: z_neck %.2f z_foreleg %.2f z_hindleg %.2f centre %.2f planes %.2f mm\n",
+                std::abs(A.z_neck - B.z_neck), std::abs(A.z_foreleg - B.z_foreleg), std::abs(A.z_hindleg - B.z_hindleg),
+                (cm.head<2>() - B.centre).norm(), planes);
+  }
   EXPECT_NEAR(A.z_neck, B.z_neck, tol);
   EXPECT_NEAR(A.z_foreleg, B.z_foreleg, tol);
   EXPECT_NEAR(A.z_hindleg, B.z_hindleg, tol);
@@ -108,11 +120,8 @@ void expect_same(const plan::Plan& a, const plan::Plan& b, const Pose& T, const 
 
 class Metamorphic : public ::testing::TestWithParam<int> {};
 
-// Family 1 only: on family 2 these two relations fail even the measured
-// bounds (moving: z_foreleg 2.1 mm, planes 1.4 mm; half the points: centre
-// line 6.9 mm, z_hindleg 1.1 mm; docs/planning.md), an open defect.
-TEST(MetamorphicFamily1, MovingTheCloudMovesThePlan) {
-  Fixture f(1, 77);
+TEST_P(Metamorphic, MovingTheCloudMovesThePlan) {
+  Fixture f(GetParam(), 77);
   const plan::Plan a = f.run_all();
   const std::array<std::array<double, 3>, 2> moves{{{100.0, -60.0, 10.0}, {-80.0, 100.0, -10.0}}};
   for (const auto& [dx, dy, yaw] : moves) {
@@ -126,6 +135,10 @@ TEST(MetamorphicFamily1, MovingTheCloudMovesThePlan) {
   }
 }
 
+// Family 1 only: on family 2 half the points move the centre line by 6.9 mm,
+// z_foreleg by 1.3 mm and z_hindleg by 1.1 mm (docs/planning.md): with half
+// the points a fifth of the voxels are empty and the density filter drops
+// the sparsely seen surface, an open defect.
 TEST(MetamorphicFamily1, HalfThePointsChangeNothing) {
   Fixture f(1, 78);
   const plan::Plan a = f.run_all();
