@@ -1,0 +1,81 @@
+// ForelegTipFinder (algo/plan/foreleg_tip.hpp): the band centroid by area on
+// a rounded end sampled unevenly, the far end the filter removed put back,
+// strays not.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "algo/plan/foreleg_tip.hpp"
+
+namespace ovicut::plan {
+namespace {
+
+constexpr double kR = 22.0;     // end radius
+constexpr double kFar = 300.0;  // the end's centre, along +y from the centre line at the origin
+
+// n points spread evenly by area over the sphere (a Fibonacci lattice),
+// those on the outer side (y beyond the centre) with z >= z_min only.
+void add_sphere(std::vector<cloud::Point>& out, int n, double z_min, double turn) {
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1.0 - z * z), a = golden * i + turn;
+    const Vec3 p(kR * r * std::cos(a), kFar + kR * r * std::sin(a), kR * z);
+    if (p.y() >= kFar && p.z() >= z_min) out.emplace_back(p.cast<float>());
+  }
+}
+
+TipEstimate find(const std::vector<cloud::Point>& pts, const std::vector<std::uint8_t>& kept, double d_filtered) {
+  ForelegTipFinder f;
+  f.reserve(ForelegTipFinder::kMaxCandidates);
+  TipEstimate t;
+  EXPECT_EQ(f.find(TipCloud{pts, kept}, Eigen::Vector2d::Zero(), -100, 100, 1, d_filtered, 5.0, t), TipStatus::Ok);
+  return t;
+}
+
+TEST(ForelegTip, BandCentroidByAreaNotByPointCount) {
+  // the upper half seen by three scans, the lower by one: three times the
+  // points above the end's centre; the band is symmetric, so its centroid by
+  // area is at the centre's height, z = 0. The k-th neighbour's distance
+  // blends the two densities across the jump (measured 0.75 mm on this worst
+  // case, a jump through the band's middle), the plain mean is ~4 mm off.
+  std::vector<cloud::Point> pts;
+  add_sphere(pts, 9000, -kR, 0.0);
+  add_sphere(pts, 9000, 0.0, 0.7);
+  add_sphere(pts, 9000, 0.0, 1.9);
+  const TipEstimate t = find(pts, {}, kFar + kR);
+  EXPECT_NEAR(t.tip.z(), 0.0, 1.0);
+  EXPECT_NEAR(t.d_max, kFar + kR, 0.2);
+  // the plain mean of the same band leans toward the upper half (the check
+  // above would fail on it)
+  double s = 0;
+  int n = 0;
+  for (const auto& p : pts)
+    if (std::hypot(p.x(), p.y()) >= t.d_max - 5.0) s += p.z(), ++n;
+  EXPECT_GT(s / n, 3.0);
+}
+
+TEST(ForelegTip, FarEndRemovedByTheFilterIsPutBackStraysAreNot) {
+  std::vector<cloud::Point> pts;
+  add_sphere(pts, 9000, -kR, 0.0);
+  std::vector<std::uint8_t> kept(pts.size(), 1);
+  // the filter removed the last 1.5 mm of the end (sparse, grazing)
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (std::hypot(pts[i].x(), pts[i].y()) > kFar + kR - 1.5) kept[i] = 0;
+  // and strays 6 mm and more beyond the end, removed too
+  for (int k = 0; k < 6; ++k) {
+    pts.emplace_back(static_cast<float>(-10 + 4 * k), static_cast<float>(kFar + kR + 6 + 3 * k), 0.0f);
+    kept.push_back(0);
+  }
+  const TipEstimate t = find(pts, kept, kFar + kR - 1.5);
+  EXPECT_NEAR(t.d_max, kFar + kR, 0.2);  // not 1.5 mm short, not at a stray
+  EXPECT_NEAR(t.tip.z(), 0.0, 0.3);
+  // without putting back, the band would start 1.5 mm further in
+  std::vector<cloud::Point> kept_only;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (kept[i]) kept_only.push_back(pts[i]);
+  EXPECT_LT(find(kept_only, {}, kFar + kR - 1.5).d_max, kFar + kR - 1.0);
+}
+
+}  // namespace
+}  // namespace ovicut::plan
