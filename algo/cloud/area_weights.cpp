@@ -14,51 +14,64 @@ void AreaWeights::reserve(std::size_t max_cells, float voxel_mm, float cell_mm) 
   voxel_ = voxel_mm;
   inv_cell_ = 1.0f / cell_mm;
   max_cells_ = max_cells;
-  cells_.reserve(max_cells);
   std::size_t slots = 16;
   while (slots < 2 * max_cells) slots *= 2;
-  table_.assign(slots, 0);
-}
-
-std::uint64_t AreaWeights::key_of(const Point& p) const {
-  auto q = [this](float v) {
-    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv_cell_)) + (1 << 20)) & 0x1FFFFF;
-  };
-  return (q(p.x()) << 42) | (q(p.y()) << 21) | q(p.z());
-}
-
-std::uint32_t AreaWeights::find(std::uint64_t key) const {
-  const std::size_t mask = table_.size() - 1;
-  for (std::size_t i = mix(key) & mask;; i = (i + 1) & mask) {
-    const std::uint32_t v = table_[i];
-    if (v == 0 || cells_[v - 1].key == key) return v;
+  // the face centres of the cell: each grid is offset by half a cell along two axes
+  static constexpr std::array<std::array<float, 3>, kOffsets> kOffset{
+      {{0.f, 0.f, 0.f}, {0.5f, 0.5f, 0.f}, {0.5f, 0.f, 0.5f}, {0.f, 0.5f, 0.5f}}};
+  for (int k = 0; k < kOffsets; ++k) {
+    Grid& g = grids_[static_cast<std::size_t>(k)];
+    const auto& o = kOffset[static_cast<std::size_t>(k)];
+    g.offset = Eigen::Vector3f(o[0], o[1], o[2]);
+    g.cells.reserve(max_cells);
+    g.table.assign(slots, 0);
   }
 }
 
-std::uint32_t AreaWeights::find_or_add(std::uint64_t key, const Point& p) {
-  const std::size_t mask = table_.size() - 1;
+std::uint64_t AreaWeights::key_of(const Grid& g, const Point& p) const {
+  auto q = [this](float v, float o) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv_cell_ + o)) + (1 << 20)) & 0x1FFFFF;
+  };
+  return (q(p.x(), g.offset.x()) << 42) | (q(p.y(), g.offset.y()) << 21) | q(p.z(), g.offset.z());
+}
+
+std::uint32_t AreaWeights::find(const Grid& g, std::uint64_t key) {
+  const std::size_t mask = g.table.size() - 1;
   for (std::size_t i = mix(key) & mask;; i = (i + 1) & mask) {
-    const std::uint32_t v = table_[i];
-    if (v != 0 && cells_[v - 1].key == key) return v;
+    const std::uint32_t v = g.table[i];
+    if (v == 0 || g.cells[v - 1].key == key) return v;
+  }
+}
+
+std::uint32_t AreaWeights::find_or_add(Grid& g, std::uint64_t key, const Point& p) const {
+  const std::size_t mask = g.table.size() - 1;
+  for (std::size_t i = mix(key) & mask;; i = (i + 1) & mask) {
+    const std::uint32_t v = g.table[i];
+    if (v != 0 && g.cells[v - 1].key == key) return v;
     if (v == 0) {
-      if (cells_.size() >= max_cells_) return 0;
+      if (g.cells.size() >= max_cells_) return 0;
       Cell c;
       c.key = key;
       c.o = p;
-      cells_.push_back(c);
-      table_[i] = static_cast<std::uint32_t>(cells_.size());
-      return table_[i];
+      g.cells.push_back(c);
+      g.table[i] = static_cast<std::uint32_t>(g.cells.size());
+      return g.table[i];
     }
   }
 }
 
-void AreaWeights::build(std::span<const Point> pts) {
-  std::fill(table_.begin(), table_.end(), 0u);
-  cells_.clear();
+void AreaWeights::build(std::span<const Point> pts, float z_lo, float z_hi) {
+  for (Grid& g : grids_) build_grid(g, pts, z_lo, z_hi);
+}
+
+void AreaWeights::build_grid(Grid& g, std::span<const Point> pts, float z_lo, float z_hi) const {
+  std::fill(g.table.begin(), g.table.end(), 0u);
+  g.cells.clear();
   for (const Point& p : pts) {
-    const std::uint32_t v = find_or_add(key_of(p), p);
+    if (p.z() < z_lo || p.z() > z_hi) continue;
+    const std::uint32_t v = find_or_add(g, key_of(g, p), p);
     if (v == 0) continue;
-    Cell& c = cells_[v - 1];
+    Cell& c = g.cells[v - 1];
     const Eigen::Vector3f q = p - c.o;
     c.s += q;
     c.ss += Eigen::Matrix<float, 6, 1>(q.x() * q.x(), q.x() * q.y(), q.x() * q.z(), q.y() * q.y(), q.y() * q.z(),
@@ -66,7 +79,7 @@ void AreaWeights::build(std::span<const Point> pts) {
     ++c.n;
   }
   const float cell = 1.0f / inv_cell_, H2 = cell * cell;
-  for (Cell& c : cells_) {
+  for (Cell& c : g.cells) {
     // A cell too sparse or too round for a plane: the mean over orientations.
     c.w = H2 / 1.5f / static_cast<float>(std::max<std::uint32_t>(c.n, 1));
     if (c.n < kMinPlanePoints) continue;
@@ -93,9 +106,12 @@ void AreaWeights::build(std::span<const Point> pts) {
 }
 
 float AreaWeights::weight(const Point& p) const {
-  if (table_.empty()) return mean_weight();
-  const std::uint32_t v = find(key_of(p));
-  return v == 0 ? mean_weight() : cells_[v - 1].w;
+  float w = 0;
+  for (const Grid& g : grids_) {
+    const std::uint32_t v = g.table.empty() ? 0 : find(g, key_of(g, p));
+    w += v == 0 ? mean_weight() : g.cells[v - 1].w;
+  }
+  return w / static_cast<float>(kOffsets);
 }
 
 }  // namespace ovicut::cloud

@@ -16,7 +16,17 @@
 // cell too sparse (< 6 points) or too round for a plane gets the mean over
 // orientations, H^2 / 1.5.
 //
+// One grid of cells is not invariant to moving the cloud: where a cell
+// boundary falls decides which points share a clipped cell's area, and
+// along a long straight edge of the visible surface (a flank's end) every
+// cell is clipped alike, so the centre line moved by 1-2 mm when the cloud
+// was moved (measured, docs/planning.md). So kOffsets grids are built, offset
+// by half a cell along two axes each (the face centres of the cell), and a
+// point's weight is the mean of its weights in them: the same defined
+// quantity, an area, with the grid's placement averaged out.
+//
 // Memory is reserved once (reserve); build() allocates nothing.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -30,8 +40,13 @@ class AreaWeights {
  public:
   // Up to max_cells coarse cells (points falling into further cells get the
   // mean weight).
+  static constexpr int kOffsets = 4;
+  // Up to max_cells cells per grid.
   void reserve(std::size_t max_cells, float voxel_mm, float cell_mm);
-  void build(std::span<const Point> pts);
+  // Only the points with z in [z_lo, z_hi] are counted (give a margin of a
+  // cell around the heights whose weights are needed: a cell cut by the
+  // range would share its area among too few points).
+  void build(std::span<const Point> pts, float z_lo = -1e30f, float z_hi = 1e30f);
   // Area in mm^2 that the point p (one of the built points) stands for.
   [[nodiscard]] float weight(const Point& p) const;
   [[nodiscard]] float mean_weight() const { return voxel_ * voxel_ / 1.5f; }
@@ -45,14 +60,19 @@ class AreaWeights {
     std::uint32_t n = 0;
     float w = 0;
   };
-  [[nodiscard]] std::uint64_t key_of(const Point& p) const;
-  [[nodiscard]] std::uint32_t find(std::uint64_t key) const;  // index + 1, or 0
-  std::uint32_t find_or_add(std::uint64_t key, const Point& p);
+  struct Grid {
+    Eigen::Vector3f offset = Eigen::Vector3f::Zero();  // in cells
+    std::vector<Cell> cells;
+    std::vector<std::uint32_t> table;  // cell index + 1; 0 = empty; size a power of two
+  };
+  [[nodiscard]] std::uint64_t key_of(const Grid& g, const Point& p) const;
+  [[nodiscard]] static std::uint32_t find(const Grid& g, std::uint64_t key);  // index + 1, or 0
+  std::uint32_t find_or_add(Grid& g, std::uint64_t key, const Point& p) const;
+  void build_grid(Grid& g, std::span<const Point> pts, float z_lo, float z_hi) const;
 
   float voxel_ = 2, inv_cell_ = 0.125f;
   std::size_t max_cells_ = 0;
-  std::vector<Cell> cells_;
-  std::vector<std::uint32_t> table_;  // cell index + 1; 0 = empty; size a power of two
+  std::array<Grid, kOffsets> grids_;
 };
 
 }  // namespace ovicut::cloud

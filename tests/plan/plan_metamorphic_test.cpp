@@ -18,18 +18,20 @@ namespace {
 // The goal (docs/planning.md) is 0.5 mm for every relation. Reversed scan order,
 // strays and holes meet it. Moving the cloud (translate and yaw) and dropping
 // half the points meet it for the landmark heights and cut planes (measured,
-// docs/planning.md: at most 0.22 and 0.33 mm), not yet for the centre line
-// (up to 2.1 mm: the area cells sit on a fixed grid), a horizontal path's
-// end (up to 5.2 mm: the end cell) or cut 2, which follows the nearest
-// surface points of a straight line (tens of mm). Those relations assert
-// the measured bounds below for the centre line and the paths.
+// docs/planning.md: at most 0.19 and 0.33 mm), not yet for the centre line
+// (moved: up to 0.73 mm, the area cells averaged over four grid offsets; half
+// the points: 1.32 mm), a horizontal path's end (up to 5.2 mm: the end cell)
+// or cut 2, which follows the nearest surface points of a straight line
+// (tens of mm). Those relations assert the measured bounds below for the
+// centre line and the paths.
 constexpr double kTolMm = 0.5;
 struct Bounds {
   double height = kTolMm, centre = kTolMm, path = 1.0;
   bool cut2 = true;  // compare cut 2's waypoints too
 };
 constexpr Bounds kGoal{};
-constexpr Bounds kMeasured{kTolMm, 3.0, 6.0, false};
+constexpr Bounds kMoved{kTolMm, 1.0, 6.0, false};
+constexpr Bounds kHalf{kTolMm, 1.5, 5.0, false};
 
 struct Fixture {
   config::CellConfig cfg = test::sim_config();
@@ -131,11 +133,11 @@ TEST_P(Metamorphic, MovingTheCloudMovesThePlan) {
     const Mat3 R = Eigen::AngleAxisd(deg2rad(yaw), Vec3::UnitZ()).toRotationMatrix();
     const Pose T{R, c + Vec3(dx, dy, 0) - R * c};
     const plan::Plan b = f.run(T, Fixture::all, false, {});
-    expect_same(a, b, T, kMeasured);
+    expect_same(a, b, T, kMoved);
   }
 }
 
-// Family 1 only: on family 2 half the points move the centre line by 6.9 mm,
+// Family 1 only: on family 2 half the points move the centre line by ~6 mm,
 // z_foreleg by 1.3 mm and z_hindleg by 1.1 mm (docs/planning.md): with half
 // the points a fifth of the voxels are empty and the density filter drops
 // the sparsely seen surface, an open defect.
@@ -145,7 +147,7 @@ TEST(MetamorphicFamily1, HalfThePointsChangeNothing) {
   std::mt19937_64 rng(5);
   const plan::Plan b =
       f.run(Pose{}, [&](std::size_t, std::size_t, const Vec3&) { return (rng() & 1u) != 0; }, false, {});
-  expect_same(a, b, Pose{}, kMeasured);
+  expect_same(a, b, Pose{}, kHalf);
 }
 
 TEST_P(Metamorphic, ReversedScanOrderChangesNothing) {
