@@ -10,7 +10,10 @@ constexpr std::uint32_t kMinPlanePoints = 6;
 std::uint64_t mix(std::uint64_t k) { return (k * 0x9E3779B97F4A7C15ull) ^ (k >> 29); }
 }  // namespace
 
-void AreaWeights::reserve(std::size_t max_cells, float voxel_mm, float cell_mm) {
+void AreaWeights::reserve(std::size_t max_cells, float voxel_mm, float cell_mm, std::size_t max_points) {
+  index_.reserve(max_points);
+  cell_.reserve(max_points);
+  w_.reserve(max_points);
   voxel_ = voxel_mm;
   inv_cell_ = 1.0f / cell_mm;
   max_cells_ = max_cells;
@@ -61,15 +64,30 @@ std::uint32_t AreaWeights::find_or_add(Grid& g, std::uint64_t key, const Point& 
 }
 
 void AreaWeights::build(std::span<const Point> pts, float z_lo, float z_hi) {
-  for (Grid& g : grids_) build_grid(g, pts, z_lo, z_hi);
+  const std::size_t n = std::min(pts.size(), w_.capacity());
+  index_.clear();
+  w_.assign(n, mean_weight());
+  for (std::size_t i = 0; i < n; ++i)
+    if (pts[i].z() >= z_lo && pts[i].z() <= z_hi) {
+      index_.push_back(static_cast<std::uint32_t>(i));
+      w_[i] = 0;
+    }
+  const float share = 1.0f / static_cast<float>(kOffsets);
+  for (Grid& g : grids_) {
+    build_grid(g, pts);
+    for (std::size_t j = 0; j < index_.size(); ++j)
+      w_[index_[j]] += share * (cell_[j] == 0 ? mean_weight() : g.cells[cell_[j] - 1].w);
+  }
 }
 
-void AreaWeights::build_grid(Grid& g, std::span<const Point> pts, float z_lo, float z_hi) const {
+void AreaWeights::build_grid(Grid& g, std::span<const Point> pts) {
   std::fill(g.table.begin(), g.table.end(), 0u);
   g.cells.clear();
-  for (const Point& p : pts) {
-    if (p.z() < z_lo || p.z() > z_hi) continue;
+  cell_.clear();
+  for (const std::uint32_t i : index_) {
+    const Point& p = pts[i];
     const std::uint32_t v = find_or_add(g, key_of(g, p), p);
+    cell_.push_back(v);
     if (v == 0) continue;
     Cell& c = g.cells[v - 1];
     const Eigen::Vector3f q = p - c.o;

@@ -41,13 +41,16 @@ class AreaWeights {
   // Up to max_cells coarse cells (points falling into further cells get the
   // mean weight).
   static constexpr int kOffsets = 4;
-  // Up to max_cells cells per grid.
-  void reserve(std::size_t max_cells, float voxel_mm, float cell_mm);
+  // Up to max_cells cells per grid, clouds of up to max_points points.
+  void reserve(std::size_t max_cells, float voxel_mm, float cell_mm, std::size_t max_points);
   // Only the points with z in [z_lo, z_hi] are counted (give a margin of a
   // cell around the heights whose weights are needed: a cell cut by the
   // range would share its area among too few points).
   void build(std::span<const Point> pts, float z_lo = -1e30f, float z_hi = 1e30f);
-  // Area in mm^2 that the point p (one of the built points) stands for.
+  // Area in mm^2 that point i of the built cloud stands for (the mean
+  // weight outside [z_lo, z_hi] or beyond max_points).
+  [[nodiscard]] float weight_at(std::size_t i) const { return i < w_.size() ? w_[i] : mean_weight(); }
+  // The same for a point given by position (a hash lookup per grid).
   [[nodiscard]] float weight(const Point& p) const;
   [[nodiscard]] float mean_weight() const { return voxel_ * voxel_ / 1.5f; }
 
@@ -68,11 +71,14 @@ class AreaWeights {
   [[nodiscard]] std::uint64_t key_of(const Grid& g, const Point& p) const;
   [[nodiscard]] static std::uint32_t find(const Grid& g, std::uint64_t key);  // index + 1, or 0
   std::uint32_t find_or_add(Grid& g, std::uint64_t key, const Point& p) const;
-  void build_grid(Grid& g, std::span<const Point> pts, float z_lo, float z_hi) const;
+  void build_grid(Grid& g, std::span<const Point> pts);
 
   float voxel_ = 2, inv_cell_ = 0.125f;
   std::size_t max_cells_ = 0;
   std::array<Grid, kOffsets> grids_;
+  std::vector<std::uint32_t> index_;  // the built points' indices in the cloud
+  std::vector<std::uint32_t> cell_;   // per built point: its cell in the grid being built (index + 1, or 0)
+  std::vector<float> w_;              // per point of the cloud
 };
 
 }  // namespace ovicut::cloud

@@ -62,9 +62,9 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   double wsum = 0, r2sum = 0;
   std::size_t n = 0;
-  for (const auto& p : cloud)
-    if (p.z() >= m0 && p.z() <= m1) {
-      const double w = area.weight(p);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (const cloud::Point& p = cloud[i]; p.z() >= m0 && p.z() <= m1) {
+      const double w = area.weight_at(i);
       const Eigen::Vector2d q = p.head<2>().cast<double>();
       sum += w * q;
       r2sum += w * q.squaredNorm();

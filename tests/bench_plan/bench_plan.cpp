@@ -249,7 +249,8 @@ int main(int argc, char** argv) {
   const Stat st_prepare = timed(reps, [&] { planner->prepare(merger.grid()); });
   plan::Landmarks lm{};
   cloud::AreaWeights area;
-  area.reserve(prm.max_voxels / 4, static_cast<float>(prm.voxel_mm), static_cast<float>(4 * prm.voxel_mm));
+  area.reserve(prm.max_voxels / 4, static_cast<float>(prm.voxel_mm), static_cast<float>(4 * prm.voxel_mm),
+               prm.max_voxels);
   const Stat st_landmarks = timed(reps, [&] {
     area.build(planner->filtered());
     auto r = plan::find_landmarks(planner->filtered(), area, prm);
