@@ -7,26 +7,8 @@
 namespace ovicut::plan {
 namespace {
 
-constexpr std::size_t kTipRank = ForelegTipFinder::kTipRank;
+constexpr std::size_t kTipRank = EndFinder::kTipRank;
 constexpr double kEndBandMm = 1.0;  // support of z_neck / z_hindleg: points within this of the extreme
-
-struct Moments {
-  double w = 0;
-  Vec3 s = Vec3::Zero();
-  double szz = 0;
-  std::size_t n = 0;
-  void add(const Vec3& p, double wt) {
-    w += wt;
-    s += wt * p;
-    szz += wt * p.z() * p.z();
-    ++n;
-  }
-  [[nodiscard]] Vec3 mean() const { return s / w; }
-  [[nodiscard]] double sd_z() const {
-    const double m = s.z() / w;
-    return std::sqrt(std::max(0.0, szz / w - m * m));
-  }
-};
 
 PlanError unsupported(const char* what, const LandmarkSupport& s, const char* why) {
   return make_error(PlanErrorCode::LandmarkUnsupported, "%s not supported: %zu points, spread %.2f mm (%s)", what,
@@ -37,14 +19,13 @@ PlanError unsupported(const char* what, const LandmarkSupport& s, const char* wh
 
 Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
                                               const PlanParams& prm) {
-  ForelegTipFinder tips;
-  tips.reserve(ForelegTipFinder::kMaxCandidates);
+  EndFinder tips;
+  tips.reserve(EndFinder::kMaxCandidates);
   return find_landmarks(cloud, area, prm, TipCloud{cloud, {}}, tips);
 }
 
 Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
-                                              const PlanParams& prm, const TipCloud& tip_cloud,
-                                              ForelegTipFinder& tips) {
+                                              const PlanParams& prm, const TipCloud& tip_cloud, EndFinder& tips) {
   if (cloud.size() < 100)
     return unexpected(make_error(PlanErrorCode::EmptyCloud, "empty cloud: %zu points after filtering", cloud.size()));
   Landmarks lm;
@@ -85,18 +66,18 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
   if (z_neck == std::numeric_limits<double>::max())
     return unexpected(
         make_error(PlanErrorCode::EmptyCloud, "no points within %.0f mm of the centre line", prm.centre_radius_mm));
+  // z_neck and z_hindleg with the filter's trimmed ends put back (end_finder.hpp)
+  EndFinder::Extreme neck_end, top_end;
+  if (tips.extreme_z(tip_cloud, c, prm.centre_radius_mm, z_neck, -1, kEndBandMm, neck_end) != TipStatus::Ok ||
+      tips.extreme_z(tip_cloud, c, 0.0, zmax, +1, kEndBandMm, top_end) != TipStatus::Ok)
+    return unexpected(make_error(PlanErrorCode::LandmarkUnsupported,
+                                 "z_neck or z_hindleg not supported: more than %zu points near the end",
+                                 tips.capacity()));
+  z_neck = neck_end.z;
   lm.z_neck = z_neck;
-  lm.z_hindleg = zmax;
-  {
-    Moments neck, hind;
-    for (const auto& p : cloud) {
-      if (p.z() <= z_neck + kEndBandMm && (p.head<2>().cast<double>() - c).squaredNorm() <= r2)
-        neck.add(p.cast<double>(), 1.0);
-      if (p.z() >= zmax - kEndBandMm) hind.add(p.cast<double>(), 1.0);
-    }
-    lm.support[1] = LandmarkSupport{neck.n, neck.sd_z()};
-    lm.support[4] = LandmarkSupport{hind.n, hind.sd_z()};
-  }
+  lm.z_hindleg = top_end.z;
+  lm.support[1] = LandmarkSupport{neck_end.points, neck_end.sd_z};
+  lm.support[4] = LandmarkSupport{top_end.points, top_end.sd_z};
   // Foreleg tips: on each side of the centre line (in y), below half the
   // height between z_neck and z_hindleg, the largest horizontal distance
   // from the centre line (kTipRank-th farthest point), then the

@@ -8,7 +8,7 @@
 // - foreleg tips: in the lower half between z_neck and z_hindleg, on each side
 //   of the centre line across y, the area-weighted centroid of the points
 //   within tip_band_mm (5) of the largest horizontal distance from the centre
-//   line (foreleg_tip.hpp: on the voxels with the filter's sparse far ends put
+//   line (end_finder.hpp: on the voxels with the filter's sparse far ends put
 //   back, each point's area from the local density); the filtered cloud's
 //   largest distance (the 4th farthest point, so a lone speck does not set
 //   it) must reach foreleg_min_reach_mm beyond the body's widest point in the
@@ -25,16 +25,16 @@
 #include "algo/base/expected.hpp"
 #include "algo/cloud/area_weights.hpp"
 #include "algo/cloud/point_cloud.hpp"
-#include "algo/plan/foreleg_tip.hpp"
+#include "algo/plan/end_finder.hpp"
 #include "algo/plan/plan_params.hpp"
 #include "algo/plan/plan_types.hpp"
 
 namespace ovicut::plan {
 
-// tip_cloud: the voxels before the filter and its verdict (foreleg_tip.hpp);
+// tip_cloud: the voxels before the filter and its verdict (end_finder.hpp);
 // tips: the finder's reserved memory.
 Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
-                                              const PlanParams& prm, const TipCloud& tip_cloud, ForelegTipFinder& tips);
+                                              const PlanParams& prm, const TipCloud& tip_cloud, EndFinder& tips);
 // The same with the tips on the filtered cloud alone (nothing to put back).
 Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
                                               const PlanParams& prm);

@@ -31,7 +31,7 @@ Planner::Planner(const PlanParams& prm) : prm_(prm) {
   filter_.reserve(prm.max_voxels, static_cast<float>(2 * prm.voxel_mm));
   area_.reserve(prm.max_voxels / kVoxelsPerAreaCell, static_cast<float>(prm.voxel_mm),
                 static_cast<float>(kAreaCellVoxels * prm.voxel_mm), prm.max_voxels);
-  tips_.reserve(ForelegTipFinder::kMaxCandidates);
+  tips_.reserve(EndFinder::kMaxCandidates);
   const std::size_t slab_cap = std::min(kMaxSlabPoints, prm.max_voxels);
   for (auto& s : slabs_) s.reserve(slab_cap);
   tracer_.reserve(slab_cap, kMaxNodes, prm.max_waypoints_per_cut);

@@ -22,7 +22,7 @@
 #include "algo/cloud/point_cloud.hpp"
 #include "algo/cloud/voxel_grid.hpp"
 #include "algo/plan/contour.hpp"
-#include "algo/plan/foreleg_tip.hpp"
+#include "algo/plan/end_finder.hpp"
 #include "algo/plan/plan_params.hpp"
 #include "algo/plan/plan_types.hpp"
 #include "algo/plan/surface_path.hpp"
@@ -57,7 +57,7 @@ class Planner {
   cloud::PointCloud voxels_, filtered_;
   cloud::DensityFilter filter_;
   cloud::AreaWeights area_;
-  ForelegTipFinder tips_;
+  EndFinder tips_;
   std::array<cloud::PointCloud, 6> slabs_;
   ContourTracer tracer_;
   std::vector<ContourPoint> contour_;

@@ -1,4 +1,4 @@
-#include "algo/plan/foreleg_tip.hpp"
+#include "algo/plan/end_finder.hpp"
 
 #include <algorithm>
 #include <array>
@@ -9,11 +9,65 @@ namespace {
 constexpr double kMarginMm = 8.0;         // candidates beyond the band: the band's points need neighbours
 constexpr float kRestoreRadiusMm = 4.0f;  // two voxels: the next ring of a 2 mm-sampled surface
 constexpr int kRestoreNeighbours = 3;
-constexpr int kRestorePasses = 3;
+constexpr int kRestorePasses = 8;  // grows up to ~30 mm into a trimmed end
 constexpr std::size_t kAreaK = 8;  // the k of the local-density area
 }  // namespace
 
-void ForelegTipFinder::reserve(std::size_t max_candidates) {
+// Put back the surface the filter removed: grown from the kept points.
+void EndFinder::put_back_removed() {
+  const std::size_t n = cand_.size();
+  const float r2 = kRestoreRadiusMm * kRestoreRadiusMm;
+  for (int pass = 0; pass < kRestorePasses; ++pass) {
+    next_.assign(good_.begin(), good_.end());
+    bool grew = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (good_[i]) continue;
+      int k = 0;
+      for (std::size_t j = 0; j < n && k < kRestoreNeighbours; ++j)
+        if (good_[j] && (cand_[j] - cand_[i]).squaredNorm() <= r2) ++k;
+      if (k >= kRestoreNeighbours) next_[i] = 1, grew = true;
+    }
+    good_.swap(next_);
+    if (!grew) break;
+  }
+}
+
+TipStatus EndFinder::extreme_z(const TipCloud& in, const Eigen::Vector2d& centre, double radius, double z_filtered,
+                               int dir, double band_mm, Extreme& out) {
+  cand_.clear();
+  good_.clear();
+  const double r2 = radius * radius;
+  for (std::size_t i = 0; i < in.voxels.size(); ++i) {
+    const cloud::Point& p = in.voxels[i];
+    if (dir < 0 ? p.z() > z_filtered + kMarginMm : p.z() < z_filtered - kMarginMm) continue;
+    if (radius > 0 && (p.head<2>().cast<double>() - centre).squaredNorm() > r2) continue;
+    if (cand_.size() == cap_) return TipStatus::TooManyCandidates;
+    cand_.push_back(p);
+    good_.push_back(in.kept.empty() ? 1 : in.kept[i]);
+  }
+  put_back_removed();
+  double z = z_filtered;
+  for (std::size_t i = 0; i < cand_.size(); ++i)
+    if (good_[i])
+      z = dir < 0 ? std::min(z, static_cast<double>(cand_[i].z())) : std::max(z, static_cast<double>(cand_[i].z()));
+  double s = 0, ss = 0;
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < cand_.size(); ++i) {
+    const double zi = cand_[i].z();
+    if (!good_[i] || std::abs(zi - z) > band_mm) continue;
+    s += zi;
+    ss += zi * zi;
+    ++m;
+  }
+  out.z = z;
+  out.points = m;
+  out.sd_z = m > 0 ? std::sqrt(std::max(0.0, ss / static_cast<double>(m) -
+                                                 (s / static_cast<double>(m)) * (s / static_cast<double>(m))))
+                   : 0.0;
+  return TipStatus::Ok;
+}
+
+void EndFinder::reserve(std::size_t max_candidates) {
   cap_ = max_candidates;
   cand_.reserve(cap_);
   dist_.reserve(cap_);
@@ -21,8 +75,8 @@ void ForelegTipFinder::reserve(std::size_t max_candidates) {
   next_.reserve(cap_);
 }
 
-TipStatus ForelegTipFinder::find(const TipCloud& in, const Eigen::Vector2d& centre, double z_lo, double z_hi, int side,
-                                 double d_filtered, double band_mm, TipEstimate& out) {
+TipStatus EndFinder::find(const TipCloud& in, const Eigen::Vector2d& centre, double z_lo, double z_hi, int side,
+                          double d_filtered, double band_mm, TipEstimate& out) {
   cand_.clear();
   dist_.clear();
   good_.clear();
@@ -40,21 +94,7 @@ TipStatus ForelegTipFinder::find(const TipCloud& in, const Eigen::Vector2d& cent
     good_.push_back(in.kept.empty() ? 1 : in.kept[i]);
   }
   const std::size_t n = cand_.size();
-  // Put back the surface the filter removed: grown from the kept points.
-  const float r2 = kRestoreRadiusMm * kRestoreRadiusMm;
-  for (int pass = 0; pass < kRestorePasses; ++pass) {
-    next_.assign(good_.begin(), good_.end());
-    bool grew = false;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (good_[i]) continue;
-      int k = 0;
-      for (std::size_t j = 0; j < n && k < kRestoreNeighbours; ++j)
-        if (good_[j] && (cand_[j] - cand_[i]).squaredNorm() <= r2) ++k;
-      if (k >= kRestoreNeighbours) next_[i] = 1, grew = true;
-    }
-    good_.swap(next_);
-    if (!grew) break;
-  }
+  put_back_removed();
   // the largest distance: the kTipRank-th farthest good point
   std::array<double, kTipRank> far{};
   far.fill(-1.0);

@@ -1,4 +1,4 @@
-// ForelegTipFinder (algo/plan/foreleg_tip.hpp): the band centroid by area on
+// EndFinder (algo/plan/end_finder.hpp): the band centroid by area on
 // a rounded end sampled unevenly, the far end the filter removed put back,
 // strays not.
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "algo/plan/foreleg_tip.hpp"
+#include "algo/plan/end_finder.hpp"
 
 namespace ovicut::plan {
 namespace {
@@ -26,8 +26,8 @@ void add_sphere(std::vector<cloud::Point>& out, int n, double z_min, double turn
 }
 
 TipEstimate find(const std::vector<cloud::Point>& pts, const std::vector<std::uint8_t>& kept, double d_filtered) {
-  ForelegTipFinder f;
-  f.reserve(ForelegTipFinder::kMaxCandidates);
+  EndFinder f;
+  f.reserve(EndFinder::kMaxCandidates);
   TipEstimate t;
   EXPECT_EQ(f.find(TipCloud{pts, kept}, Eigen::Vector2d::Zero(), -100, 100, 1, d_filtered, 5.0, t), TipStatus::Ok);
   return t;
@@ -75,6 +75,36 @@ TEST(ForelegTip, FarEndRemovedByTheFilterIsPutBackStraysAreNot) {
   for (std::size_t i = 0; i < pts.size(); ++i)
     if (kept[i]) kept_only.push_back(pts[i]);
   EXPECT_LT(find(kept_only, {}, kFar + kR - 1.5).d_max, kFar + kR - 1.0);
+}
+
+TEST(ExtremeHeight, LowestEndRemovedByTheFilterIsPutBackStraysAreNot) {
+  // a rounded neck's end: the lower half of a sphere of 50 mm about the
+  // centre line, its lowest 2.5 mm removed by the filter, strays below it
+  constexpr double kNeck = 50.0;
+  std::vector<cloud::Point> pts;
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < 20000; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / 20000, r = std::sqrt(1.0 - z * z), a = golden * i;
+    if (z < 0) pts.emplace_back(Vec3(kNeck * r * std::cos(a), kNeck * r * std::sin(a), kNeck * z).cast<float>());
+  }
+  std::vector<std::uint8_t> kept(pts.size(), 1);
+  double z_filtered = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (pts[i].z() < -kNeck + 2.5)
+      kept[i] = 0;
+    else
+      z_filtered = std::min(z_filtered, static_cast<double>(pts[i].z()));
+  for (int k = 0; k < 6; ++k) {
+    pts.emplace_back(static_cast<float>(-15 + 6 * k), 0.0f, static_cast<float>(-kNeck - 6 - 2 * k));
+    kept.push_back(0);
+  }
+  EndFinder f;
+  f.reserve(EndFinder::kMaxCandidates);
+  EndFinder::Extreme e;
+  ASSERT_EQ(f.extreme_z(TipCloud{pts, kept}, Eigen::Vector2d::Zero(), 150.0, z_filtered, -1, 1.0, e), TipStatus::Ok);
+  EXPECT_GT(z_filtered, -kNeck + 2.0);  // what the filtered cloud alone gives
+  EXPECT_NEAR(e.z, -kNeck, 0.2);        // put back, and not at a stray
+  EXPECT_GT(e.points, 4u);
 }
 
 }  // namespace

@@ -1,4 +1,9 @@
 #pragma once
+// The carcass's ends by cutting-scheme.md's definitions where the scans see
+// them sparsely: the foreleg tips, and the extreme heights (z_neck: the
+// lowest point near the centre line; z_hindleg: the highest point), each
+// on the voxels with the density filter's removed far ends put back.
+//
 // One foreleg tip by cutting-scheme.md's definition: the area-weighted
 // centroid of that foreleg's surface points whose horizontal distance from
 // the centre line is within band_mm of the foreleg's largest distance.
@@ -10,7 +15,7 @@
 //   grazing angles: the far end of a tip, and with it the largest distance
 //   (up to 1.7 mm) and so the whole band. Here a voxel the filter removed
 //   is put back when at least kRestoreNeighbours kept (or put back) voxels
-//   lie within kRestoreRadiusMm of it (a few passes, so it grows along a
+//   lie within kRestoreRadiusMm of it (up to 8 passes, so it grows along a
 //   sparse surface): a stray floats 5 mm or more in front of the surface
 //   along its ray and has no such neighbours; an isolated speck does not
 //   reach the count.
@@ -26,6 +31,12 @@
 // does not set it. Candidates are the voxels within band_mm + kMarginMm of
 // the filtered cloud's largest distance (a few hundred on a leg's end); the
 // neighbour searches are brute force over them. Memory is reserved once.
+//
+// The extreme heights: the filter trims a rounded neck's lowest end the same
+// way (measured 2.5 mm on a family 2 carcass, docs/planning.md). The
+// candidates are the voxels within kMarginMm of the filtered extreme (and,
+// for the neck, within the radius of the centre line), put back as above;
+// the extreme is taken over the kept and put-back ones.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -52,7 +63,7 @@ struct TipEstimate {
 
 enum class TipStatus { Ok, TooManyCandidates, Empty };
 
-class ForelegTipFinder {
+class EndFinder {
  public:
   static constexpr std::size_t kTipRank = 4;
   // A leg's end puts a few hundred voxels among the candidates.
@@ -64,9 +75,23 @@ class ForelegTipFinder {
   // cloud (sets which voxels are candidates).
   TipStatus find(const TipCloud& in, const Eigen::Vector2d& centre, double z_lo, double z_hi, int side,
                  double d_filtered, double band_mm, TipEstimate& out);
+  // The lowest (dir < 0) or highest (dir > 0) z of the voxels within radius
+  // (horizontal; radius <= 0: anywhere) of centre, starting from the
+  // filtered cloud's extreme z_filtered (never beyond it in the other
+  // direction); its support: the points within band_mm of it and the
+  // standard deviation of their z.
+  struct Extreme {
+    double z = 0;
+    std::size_t points = 0;
+    double sd_z = 0;
+  };
+  TipStatus extreme_z(const TipCloud& in, const Eigen::Vector2d& centre, double radius, double z_filtered, int dir,
+                      double band_mm, Extreme& out);
   [[nodiscard]] std::size_t capacity() const { return cap_; }
 
  private:
+  void put_back_removed();
+
   std::size_t cap_ = 0;
   std::vector<cloud::Point> cand_;
   std::vector<double> dist_;
