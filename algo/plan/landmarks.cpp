@@ -7,26 +7,8 @@
 namespace ovicut::plan {
 namespace {
 
-constexpr std::size_t kTipRank = 4;  // the largest distance: the 4th farthest point (a lone speck does not set it)
-constexpr double kEndBandMm = 1.0;   // support of z_neck / z_hindleg: points within this of the extreme
-
-struct Moments {
-  double w = 0;
-  Vec3 s = Vec3::Zero();
-  double szz = 0;
-  std::size_t n = 0;
-  void add(const Vec3& p, double wt) {
-    w += wt;
-    s += wt * p;
-    szz += wt * p.z() * p.z();
-    ++n;
-  }
-  [[nodiscard]] Vec3 mean() const { return s / w; }
-  [[nodiscard]] double sd_z() const {
-    const double m = s.z() / w;
-    return std::sqrt(std::max(0.0, szz / w - m * m));
-  }
-};
+constexpr std::size_t kTipRank = EndFinder::kTipRank;
+constexpr double kEndBandMm = 1.0;  // support of z_neck / z_hindleg: points within this of the extreme
 
 PlanError unsupported(const char* what, const LandmarkSupport& s, const char* why) {
   return make_error(PlanErrorCode::LandmarkUnsupported, "%s not supported: %zu points, spread %.2f mm (%s)", what,
@@ -37,6 +19,13 @@ PlanError unsupported(const char* what, const LandmarkSupport& s, const char* wh
 
 Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
                                               const PlanParams& prm) {
+  EndFinder tips;
+  tips.reserve(EndFinder::kMaxCandidates);
+  return find_landmarks(cloud, area, prm, TipCloud{cloud, {}}, tips);
+}
+
+Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
+                                              const PlanParams& prm, const TipCloud& tip_cloud, EndFinder& tips) {
   if (cloud.size() < 100)
     return unexpected(make_error(PlanErrorCode::EmptyCloud, "empty cloud: %zu points after filtering", cloud.size()));
   Landmarks lm;
@@ -54,9 +43,9 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   double wsum = 0, r2sum = 0;
   std::size_t n = 0;
-  for (const auto& p : cloud)
-    if (p.z() >= m0 && p.z() <= m1) {
-      const double w = area.weight(p);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (const cloud::Point& p = cloud[i]; p.z() >= m0 && p.z() <= m1) {
+      const double w = area.weight_at(i);
       const Eigen::Vector2d q = p.head<2>().cast<double>();
       sum += w * q;
       r2sum += w * q.squaredNorm();
@@ -77,18 +66,18 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
   if (z_neck == std::numeric_limits<double>::max())
     return unexpected(
         make_error(PlanErrorCode::EmptyCloud, "no points within %.0f mm of the centre line", prm.centre_radius_mm));
+  // z_neck and z_hindleg with the filter's trimmed ends put back (end_finder.hpp)
+  EndFinder::Extreme neck_end, top_end;
+  if (tips.extreme_z(tip_cloud, c, prm.centre_radius_mm, z_neck, -1, kEndBandMm, neck_end) != TipStatus::Ok ||
+      tips.extreme_z(tip_cloud, c, 0.0, zmax, +1, kEndBandMm, top_end) != TipStatus::Ok)
+    return unexpected(make_error(PlanErrorCode::LandmarkUnsupported,
+                                 "z_neck or z_hindleg not supported: more than %zu points near the end",
+                                 tips.capacity()));
+  z_neck = neck_end.z;
   lm.z_neck = z_neck;
-  lm.z_hindleg = zmax;
-  {
-    Moments neck, hind;
-    for (const auto& p : cloud) {
-      if (p.z() <= z_neck + kEndBandMm && (p.head<2>().cast<double>() - c).squaredNorm() <= r2)
-        neck.add(p.cast<double>(), 1.0);
-      if (p.z() >= zmax - kEndBandMm) hind.add(p.cast<double>(), 1.0);
-    }
-    lm.support[1] = LandmarkSupport{neck.n, neck.sd_z()};
-    lm.support[4] = LandmarkSupport{hind.n, hind.sd_z()};
-  }
+  lm.z_hindleg = top_end.z;
+  lm.support[1] = LandmarkSupport{neck_end.points, neck_end.sd_z};
+  lm.support[4] = LandmarkSupport{top_end.points, top_end.sd_z};
   // Foreleg tips: on each side of the centre line (in y), below half the
   // height between z_neck and z_hindleg, the largest horizontal distance
   // from the centre line (kTipRank-th farthest point), then the
@@ -116,16 +105,18 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
                                    s == 0 ? "low-y" : "high-y", reach, need));
   }
   for (std::size_t s = 0; s < 2; ++s) {
-    const double band = far[s].back() - prm.tip_band_mm;
-    Moments tip;
-    for (const auto& p : cloud) {
-      if (p.z() < z_neck || p.z() > top) continue;
-      const Eigen::Vector2d d = p.head<2>().cast<double>() - c;
-      if ((d.y() < 0 ? 0u : 1u) != s || d.norm() < band) continue;
-      tip.add(p.cast<double>(), area.weight(p));
-    }
-    lm.foreleg_tip[s] = tip.mean();
-    lm.support[2 + s] = LandmarkSupport{tip.n, tip.sd_z()};
+    TipEstimate tip;
+    const TipStatus st = tips.find(tip_cloud, c, z_neck, top, static_cast<int>(s), far[s].back(), prm.tip_band_mm, tip);
+    static constexpr std::array<const char*, 2> kSide{"low-y", "high-y"};
+    if (st == TipStatus::TooManyCandidates)
+      return unexpected(make_error(PlanErrorCode::LandmarkUnsupported,
+                                   "foreleg tip on the %s side not supported: more than %zu points near its end",
+                                   kSide[s], tips.capacity()));
+    if (st != TipStatus::Ok)
+      return unexpected(make_error(PlanErrorCode::LandmarkUnsupported,
+                                   "foreleg tip on the %s side not supported: no surface patch at its end", kSide[s]));
+    lm.foreleg_tip[s] = tip.tip;
+    lm.support[2 + s] = LandmarkSupport{tip.points, tip.sd_z};
   }
   lm.z_foreleg = 0.5 * (lm.foreleg_tip[0].z() + lm.foreleg_tip[1].z());
   // Support: enough points under each tip and at the neck's end (the

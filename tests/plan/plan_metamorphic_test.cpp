@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <random>
@@ -16,18 +17,21 @@ namespace {
 
 // The goal (docs/planning.md) is 0.5 mm for every relation. Reversed scan order,
 // strays and holes meet it. Moving the cloud (translate and yaw) and dropping
-// half the points do not yet (measured, docs/planning.md): the centre line
-// moves by up to 2.1 mm (area cells on the fixed grid), z_foreleg by up to
-// 0.7 mm, a horizontal path's end by up to 4.5 mm (the end cell), and cut 2,
-// which follows the nearest surface points of a straight line, by tens of
-// mm. Those two relations assert the measured bounds below, not the goal.
+// half the points meet it for the landmark heights and cut planes (measured,
+// docs/planning.md: at most 0.19 and 0.33 mm), not yet for the centre line
+// (moved: up to 0.73 mm, the area cells averaged over four grid offsets; half
+// the points: 1.32 mm), a horizontal path's end (up to 5.2 mm: the end cell)
+// or cut 2, which follows the nearest surface points of a straight line
+// (tens of mm). Those relations assert the measured bounds below for the
+// centre line and the paths.
 constexpr double kTolMm = 0.5;
 struct Bounds {
   double height = kTolMm, centre = kTolMm, path = 1.0;
   bool cut2 = true;  // compare cut 2's waypoints too
 };
 constexpr Bounds kGoal{};
-constexpr Bounds kMeasured{1.0, 3.0, 5.0, false};
+constexpr Bounds kMoved{kTolMm, 1.0, 6.0, false};
+constexpr Bounds kHalf{kTolMm, 1.5, 5.0, false};
 
 struct Fixture {
   config::CellConfig cfg = test::sim_config();
@@ -77,6 +81,16 @@ void expect_same(const plan::Plan& a, const plan::Plan& b, const Pose& T, const 
   const double tol = bd.height;
   const auto& A = a.landmarks;
   const auto& B = b.landmarks;
+  {
+    // the measured deviations, for docs/planning.md
+    const Vec3 cm = T.apply(Vec3(A.centre.x(), A.centre.y(), 0));
+    double planes = 0;
+    for (std::size_t k = 0; k < a.cuts.size(); ++k)
+      if (k != 1) planes = std::max(planes, std::abs(a.cuts[k].plane_point.z() - b.cuts[k].plane_point.z()));
+    std::printf("deviation: z_neck %.2f z_foreleg %.2f z_hindleg %.2f centre %.2f planes %.2f mm\n",
+                std::abs(A.z_neck - B.z_neck), std::abs(A.z_foreleg - B.z_foreleg), std::abs(A.z_hindleg - B.z_hindleg),
+                (cm.head<2>() - B.centre).norm(), planes);
+  }
   EXPECT_NEAR(A.z_neck, B.z_neck, tol);
   EXPECT_NEAR(A.z_foreleg, B.z_foreleg, tol);
   EXPECT_NEAR(A.z_hindleg, B.z_hindleg, tol);
@@ -108,11 +122,8 @@ void expect_same(const plan::Plan& a, const plan::Plan& b, const Pose& T, const 
 
 class Metamorphic : public ::testing::TestWithParam<int> {};
 
-// Family 1 only: on family 2 these two relations fail even the measured
-// bounds (moving: z_foreleg 2.1 mm, planes 1.4 mm; half the points: centre
-// line 6.9 mm, z_hindleg 1.1 mm; docs/planning.md), an open defect.
-TEST(MetamorphicFamily1, MovingTheCloudMovesThePlan) {
-  Fixture f(1, 77);
+TEST_P(Metamorphic, MovingTheCloudMovesThePlan) {
+  Fixture f(GetParam(), 77);
   const plan::Plan a = f.run_all();
   const std::array<std::array<double, 3>, 2> moves{{{100.0, -60.0, 10.0}, {-80.0, 100.0, -10.0}}};
   for (const auto& [dx, dy, yaw] : moves) {
@@ -122,17 +133,21 @@ TEST(MetamorphicFamily1, MovingTheCloudMovesThePlan) {
     const Mat3 R = Eigen::AngleAxisd(deg2rad(yaw), Vec3::UnitZ()).toRotationMatrix();
     const Pose T{R, c + Vec3(dx, dy, 0) - R * c};
     const plan::Plan b = f.run(T, Fixture::all, false, {});
-    expect_same(a, b, T, kMeasured);
+    expect_same(a, b, T, kMoved);
   }
 }
 
+// Family 1 only: on family 2 half the points move the centre line by ~6 mm,
+// z_foreleg by 1.3 mm and z_hindleg by 1.1 mm (docs/planning.md): with half
+// the points a fifth of the voxels are empty and the density filter drops
+// the sparsely seen surface, an open defect.
 TEST(MetamorphicFamily1, HalfThePointsChangeNothing) {
   Fixture f(1, 78);
   const plan::Plan a = f.run_all();
   std::mt19937_64 rng(5);
   const plan::Plan b =
       f.run(Pose{}, [&](std::size_t, std::size_t, const Vec3&) { return (rng() & 1u) != 0; }, false, {});
-  expect_same(a, b, Pose{}, kMeasured);
+  expect_same(a, b, Pose{}, kHalf);
 }
 
 TEST_P(Metamorphic, ReversedScanOrderChangesNothing) {
