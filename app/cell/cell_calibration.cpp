@@ -8,7 +8,7 @@
 namespace ovicut::app {
 
 bool Cell::request_calibration(const char** why) {
-  if (state_ != State::Stopped && state_ != State::Idle && state_ != State::Complete) {
+  if (!accepts_calibration_request(state_)) {
     if (why != nullptr) *why = "calibration is requested in Stopped, Idle or Complete";
     return false;
   }
@@ -18,7 +18,7 @@ bool Cell::request_calibration(const char** why) {
 }
 
 bool Cell::request_calibration_rollback(const char** why) {
-  if (state_ != State::Stopped && state_ != State::Idle && state_ != State::Complete) {
+  if (!accepts_calibration_request(state_)) {
     if (why != nullptr) *why = "a calibration rollback is requested in Stopped, Idle or Complete";
     return false;
   }

@@ -54,4 +54,10 @@ bool is_acting(State s);
 // only Execute runs the carcass cycle).
 inline bool runs_cycle(State s) { return s == State::Execute; }
 
+// Calibrate and CalibrationRollback (docs/cli.md) are taken only while nothing
+// runs: they prepare the next Start or swap calib.json, never a cycle under way.
+inline bool accepts_calibration_request(State s) {
+  return s == State::Stopped || s == State::Idle || s == State::Complete;
+}
+
 }  // namespace ovicut::app

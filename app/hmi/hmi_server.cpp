@@ -314,8 +314,8 @@ int HmiServer::serve_command(mg_connection* c) {
   app::ControlCommand cmd{};
   if (name.size() > 20 || !app::parse_control_command(name, cmd))
     return send_error(c, 400,
-                      "unknown command (expected Reset, Start, Stop, Hold, Unhold, Suspend, Unsuspend, Abort, Clear "
-                      "or Acknowledge)");
+                      "unknown command (expected Reset, Start, Stop, Hold, Unhold, Suspend, Unsuspend, Abort, Clear, "
+                      "Acknowledge, Calibrate or CalibrationRollback)");
   const std::string source = "hmi " + address + ":" + std::to_string(ri->remote_port);
   std::string line = app::control_command_name(cmd);
   std::string alarm;

@@ -15,6 +15,10 @@ std::vector<std::string> allowed_commands(const char* state) {
     for (int c = 0; c < app::kCommandCount; ++c)
       if (app::after_command(s, static_cast<app::Command>(c)))
         out.emplace_back(app::to_string(static_cast<app::Command>(c)));
+    if (app::accepts_calibration_request(s)) {
+      out.emplace_back("Calibrate");
+      out.emplace_back("CalibrationRollback");
+    }
   }
   return out;
 }

@@ -104,6 +104,18 @@ def cycle(cell):
     check("Start from hmi 127.0.0.1:" in journal and "refused" in journal, "refused ones too")
 
 
+def calibration_commands(cell):
+    # After the carcass: nothing runs, so the cell takes calibration requests.
+    cell.wait_state(["Complete", "Stopped", "Idle"], 20)
+    s, j, _ = cell.command("Calibrate", token=cell.token)
+    check(s == 200 and j["verdict"] == "ok" and "next Start" in j["text"], "Calibrate with the token: " + j["text"])
+    s, j, _ = cell.command("CalibrationRollback", token=cell.token)
+    check(s == 409 and "under way" in j["text"], "a rollback while a calibration is asked for: 409, " + j["text"])
+    journal = cell.journal()
+    check("Calibrate from hmi 127.0.0.1:" in journal and "CalibrationRollback from hmi 127.0.0.1:" in journal,
+          "both journaled with source hmi")
+
+
 def main():
     cell = Cell(sys.argv[1], sys.argv[2])
     try:
@@ -111,6 +123,7 @@ def main():
         unauthorised(cell)
         limits(cell)
         cycle(cell)
+        calibration_commands(cell)
     except Exception:
         print(open(cell.dir + "/sim.log").read()[-3000:])
         raise

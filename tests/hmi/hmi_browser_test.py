@@ -39,7 +39,7 @@ def run(cell, d, shot):
     d.get(cell.url())
     wait = WebDriverWait(d, 30, poll_frequency=0.05)
     text = lambda i: d.find_element(By.ID, i).text
-    button = lambda c: d.find_element(By.CSS_SELECTOR, f'#buttons button[data-cmd="{c}"]')
+    button = lambda c: d.find_element(By.CSS_SELECTOR, f'button[data-cmd="{c}"]')
     wait.until(lambda _: text("state") == "Stopped")
     check(True, "the page shows the cell Stopped")
     # Every phase and state the page shows, recorded in the page (polling
@@ -102,6 +102,25 @@ def run(cell, d, shot):
     journal = cell.journal()
     check("Acknowledge SCAN_FAILED from hmi 127.0.0.1:" in journal, "the acknowledgement is journaled")
     check("Unhold from hmi 127.0.0.1:" in journal, "and the Unhold")
+
+    # The calibration buttons: a rollback with no previous calibration is
+    # accepted, checked and refused by the cell, which says why on the board;
+    # then a calibration is asked for the next Start.
+    wait.until(lambda _: button("CalibrationRollback").is_enabled())
+    check(button("Calibrate").is_enabled(), "nothing runs: Calibrate and Roll back enabled")
+    button("CalibrationRollback").click()
+    wait.until(lambda _: "CalibrationRollback" in text("message"))
+    check("checking calib.json.previous" in text("message"), "Roll back: " + text("message"))
+    long_wait.until(lambda _: d.find_elements(By.CSS_SELECTOR, '#alarms li[data-code="CALIBRATION_INVALID"]'))
+    check(True, "no previous calibration: CALIBRATION_INVALID on the board")
+    wait.until(lambda _: button("Calibrate").is_enabled())
+    button("Calibrate").click()
+    wait.until(lambda _: text("message").startswith("Calibrate:"))
+    check("next Start runs the calibration" in text("message"), "Calibrate: " + text("message"))
+    journal = cell.journal()
+    check("CalibrationRollback from hmi 127.0.0.1:" in journal and "Calibrate from hmi 127.0.0.1:" in journal,
+          "both journaled with source hmi")
+    check("rollback refused" in journal, "and the refused rollback with it")
 
 
 def main():

@@ -84,6 +84,20 @@ TEST(HmiView, CommandsTheStateAllows) {
   EXPECT_TRUE(hmi::allowed_commands("NoSuchState").empty());
 }
 
+TEST(HmiView, CalibrationCommandsOnlyWhileNothingRuns) {
+  const auto has = [](const std::vector<std::string>& v, const char* c) {
+    return std::find(v.begin(), v.end(), c) != v.end();
+  };
+  for (const char* state : {"Stopped", "Idle", "Complete"}) {
+    const auto a = hmi::allowed_commands(state);
+    EXPECT_TRUE(has(a, "Calibrate") && has(a, "CalibrationRollback")) << state;
+  }
+  for (const char* state : {"Execute", "Held", "Starting", "Aborted", "Suspended"}) {
+    const auto a = hmi::allowed_commands(state);
+    EXPECT_FALSE(has(a, "Calibrate") || has(a, "CalibrationRollback")) << state;
+  }
+}
+
 TEST(AlarmBoard, KeepsFirstSeenTimeAndAcknowledgementUntilCleared) {
   hmi::AlarmBoard b;
   app::StatusSnapshot s;

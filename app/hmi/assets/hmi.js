@@ -39,7 +39,7 @@ async function command(cmd, alarm) {
 
 function render() {
   const allowed = view ? view.allowed : [];
-  document.querySelectorAll('#buttons button').forEach((b) => {
+  document.querySelectorAll('button[data-cmd]').forEach((b) => {
     b.disabled = !view || view.read_only || !token || !allowed.includes(b.dataset.cmd);
   });
   if (!view) return;
@@ -130,7 +130,7 @@ $('login-form').addEventListener('submit', (e) => {
   setLogin();
 });
 $('logout').addEventListener('click', () => { token = ''; sessionStorage.removeItem('ovicut-token'); setLogin(); });
-document.querySelectorAll('#buttons button').forEach((b) => b.addEventListener('click', () => command(b.dataset.cmd)));
+document.querySelectorAll('button[data-cmd]').forEach((b) => b.addEventListener('click', () => command(b.dataset.cmd)));
 $('plan').addEventListener('load', () => { $('plan').hidden = false; });
 $('plan').addEventListener('error', () => { $('plan').hidden = true; });
 setLogin();
