@@ -113,7 +113,7 @@ void ContourTracer::onto_plane(double z0, double node_mm) {
 }
 
 ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const ContourParams& prm,
-                                   std::vector<ContourPoint>& out, int& parts) {
+                                   std::vector<ContourPoint>& out, int& parts, std::span<const cloud::Point> sparse) {
   out.clear();
   parts = 0;
   keys_.clear();
@@ -214,6 +214,13 @@ ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const Con
       for (std::size_t i = 1; i < rs.size(); ++i) piece_len += (rs[i] - rs[i - 1]).norm();
       p0 = p1;
       if (piece_len < prm.min_part_length_mm) continue;
+      // Only a part's own length decides whether it is one: a short piece
+      // continued over sparse points would cover again what its neighbour's
+      // continuation covers.
+      if (rs.size() >= 3) {
+        continue_over_sparse(slab, sparse, rs, true, prm.sparse_end);
+        continue_over_sparse(slab, sparse, rs, false, prm.sparse_end);
+      }
       sampled.clear();
       if (!resample_polyline<Eigen::Vector2d>(rs, prm.spacing_mm, sampled)) return ContourStatus::Full;
       // inward normal: z x tangent, sign chosen so the outward side faces the scanners.

@@ -26,6 +26,9 @@
 // 4. The chain is smoothed (3-node moving average, ends kept) and oriented
 //    from its low-y end to its high-y end (or the reverse, start_low_y =
 //    false); parts are covered in turn, the low-y part first.
+// 4b. Each end is then continued over the slab's sparse points, the voxels
+//    the density filter removed, while they carry on the contour
+//    (sparse_end.hpp): a flank seen only at grazing angles.
 // 5. Each part is resampled by arc length every spacing_mm, both ends kept.
 //
 // The output points lie in the plane (z = z0). inward[i] is the unit
@@ -40,6 +43,7 @@
 #include <Eigen/Core>
 
 #include "algo/cloud/point_cloud.hpp"
+#include "algo/plan/sparse_end.hpp"
 
 namespace ovicut::plan {
 
@@ -51,6 +55,7 @@ struct ContourParams {
   double min_part_length_mm = 30;  // shorter parts (stray islands) are dropped
   bool start_low_y = true;
   Eigen::Vector2d facing = Eigen::Vector2d::UnitX();
+  SparseEndParams sparse_end;
 };
 
 struct ContourPoint {
@@ -67,9 +72,11 @@ class ContourTracer {
   // max_out path points.
   void reserve(std::size_t max_slab_points, std::size_t max_nodes, std::size_t max_out);
   // Traces the path through `slab` (points already selected by the slab test)
-  // into out (cleared; at most out.capacity() points, else Full).
+  // into out (cleared; at most out.capacity() points, else Full). `sparse`:
+  // the slab's points the outlier filter removed, used only to continue the
+  // ends (step 4b).
   ContourStatus trace(std::span<const cloud::Point> slab, const ContourParams& prm, std::vector<ContourPoint>& out,
-                      int& parts);
+                      int& parts, std::span<const cloud::Point> sparse = {});
 
  private:
   struct Node {

@@ -34,6 +34,7 @@ Planner::Planner(const PlanParams& prm) : prm_(prm) {
   tips_.reserve(EndFinder::kMaxCandidates);
   const std::size_t slab_cap = std::min(kMaxSlabPoints, prm.max_voxels);
   for (auto& s : slabs_) s.reserve(slab_cap);
+  for (auto& s : sparse_slabs_) s.reserve(slab_cap);
   tracer_.reserve(slab_cap, kMaxNodes, prm.max_waypoints_per_cut);
   contour_.reserve(prm.max_waypoints_per_cut);
   cut2_.reserve(std::min(prm.max_voxels, std::size_t{400000}), prm.max_waypoints_per_cut * 4);
@@ -94,7 +95,7 @@ void Planner::finish_cut(Cut& cut, std::size_t half_window) {
 }
 
 Expected<void, PlanError> Planner::horizontal_cut(int id, double z, std::span<const cloud::Point> slab,
-                                                  const Eigen::Vector2d& facing) {
+                                                  std::span<const cloud::Point> sparse, const Eigen::Vector2d& facing) {
   Cut& cut = plan_.cuts[static_cast<std::size_t>(id - 1)];
   if (static_cast<int>(slab.size()) < prm_.min_slab_points) {
     PlanError e =
@@ -111,7 +112,7 @@ Expected<void, PlanError> Planner::horizontal_cut(int id, double z, std::span<co
   cp.start_low_y = prm_.start_side == StartSide::LowY;
   cp.facing = facing;
   int parts = 0;
-  const ContourStatus st = tracer_.trace(slab, cp, contour_, parts);
+  const ContourStatus st = tracer_.trace(slab, cp, contour_, parts, sparse);
   if (st != ContourStatus::Ok) {
     PlanError e = st == ContourStatus::Full
                       ? make_error(PlanErrorCode::TooManyWaypoints, "cut %d: path needs more than %zu waypoints", id,
@@ -169,10 +170,19 @@ Expected<const Plan*, PlanError> Planner::plan(std::size_t points_in) {
   for (const auto& p : pts)
     for (std::size_t k = 0; k < 6; ++k)
       if (std::abs(p.z() - static_cast<float>(z[k])) <= half) slabs_[k].push_back(p);
+  for (auto& s : sparse_slabs_) s.clear();
+  {
+    const auto vox = voxels_.points();
+    const auto kept = filter_.kept();
+    for (std::size_t i = 0; i < vox.size() && i < kept.size(); ++i)
+      if (kept[i] == 0)
+        for (std::size_t k = 0; k < 6; ++k)
+          if (std::abs(vox[i].z() - static_cast<float>(z[k])) <= half) sparse_slabs_[k].push_back(vox[i]);
+  }
   Eigen::Vector2d facing = prm_.scan_robot_base.head<2>() - L.centre;
   facing = facing.norm() > 0 ? Eigen::Vector2d(facing.normalized()) : Eigen::Vector2d::UnitX();
   for (std::size_t k = 0; k < 6; ++k) {
-    auto r = horizontal_cut(kHorizontalIds[k], z[k], slabs_[k].points(), facing);
+    auto r = horizontal_cut(kHorizontalIds[k], z[k], slabs_[k].points(), sparse_slabs_[k].points(), facing);
     if (!r) return unexpected(r.error());
   }
   // size envelope at cut 4: width (y-extent of the slab) and facing (mean outward normal)

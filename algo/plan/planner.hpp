@@ -49,7 +49,7 @@ class Planner {
 
  private:
   Expected<void, PlanError> horizontal_cut(int id, double z, std::span<const cloud::Point> slab,
-                                           const Eigen::Vector2d& facing);
+                                           std::span<const cloud::Point> sparse, const Eigen::Vector2d& facing);
   // The tangent of waypoint i is taken between waypoints i -+ half_window.
   void finish_cut(Cut& cut, std::size_t half_window);
 
@@ -59,6 +59,7 @@ class Planner {
   cloud::AreaWeights area_;
   EndFinder tips_;
   std::array<cloud::PointCloud, 6> slabs_;
+  std::array<cloud::PointCloud, 6> sparse_slabs_;  // the slabs' voxels the outlier filter removed (sparse_end.hpp)
   ContourTracer tracer_;
   std::vector<ContourPoint> contour_;
   SurfacePath cut2_;

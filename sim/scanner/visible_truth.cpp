@@ -119,6 +119,14 @@ Expected<VisibleTruth, std::string> visible_truth(const config::CellConfig& cfg,
       yhi = std::max(yhi, p.y());
     }
   t.body_width_cut4 = yhi - ylo;
+
+  // The cut planes by the spec's ratios (cutting-scheme.md) on these landmarks.
+  out.cut_z[0] = t.z_neck + cfg.cutting.neck_ratio * (t.z_foreleg - t.z_neck);
+  for (std::size_t i = 0; i + 1 < kTruthPlaneCount; ++i)
+    out.cut_z[i + 1] = t.z_foreleg + cfg.cutting.ratios[i] * (t.z_hindleg - t.z_foreleg);
+  for (const auto& p : pts)
+    for (std::size_t i = 0; i < kTruthPlaneCount; ++i)
+      if (std::abs(p.z() - out.cut_z[i]) <= kTruthSlabMm) out.cut_slabs[i].push_back(p);
   return out;
 }
 

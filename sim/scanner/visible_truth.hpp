@@ -17,10 +17,15 @@
 //     centre line, then the area-weighted centroid of the points with
 //     d >= d_max - 5 mm;
 //   - z_hindleg: the highest point; body width: y-extent of the points
-//     within cutting.slab_mm of cut 4's height (ratio 0.5).
+//     within cutting.slab_mm of cut 4's height (ratio 0.5);
+//   - the six cut planes' heights by the cutting ratios, and the visible
+//     surface each plane crosses (points within kTruthSlabMm of it): what
+//     a cut path must cover from edge to edge.
 // Slow (seconds): for tests, not the cycle.
+#include <array>
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "algo/base/expected.hpp"
 #include "config/cell_config.hpp"
@@ -28,12 +33,17 @@
 
 namespace ovicut::sim {
 
+inline constexpr std::size_t kTruthPlaneCount = 6;  // cuts 1, 3, 4, 5, 6, 7 (cut 2 is not a plane)
+
 struct VisibleTruth {
   CarcassTruth truth;
-  std::size_t points = 0;  // merged points rendered
+  std::size_t points = 0;                                     // merged points rendered
+  std::array<double, kTruthPlaneCount> cut_z{};               // cuts 1, 3..7: the true plane heights
+  std::array<std::vector<Vec3>, kTruthPlaneCount> cut_slabs;  // visible surface on each plane
 };
 
 inline constexpr double kTruthTipBandMm = 5.0;
+inline constexpr double kTruthSlabMm = 0.5;
 
 Expected<VisibleTruth, std::string> visible_truth(const config::CellConfig& cfg, const CarcassModel& carcass,
                                                   double spacing_mm = 1.25, double cell_mm = 3.0);

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,7 +28,32 @@ struct AccuracySample {
   std::array<double, 4> landmark{};
   std::array<double, 6> plane{};               // cuts 1, 3..7: |z - true z|
   std::array<double, plan::kCutCount> surf{};  // per cut 1..7: largest waypoint distance to the true surface
+  // cuts 1, 3..7: largest distance from the visible surface on the true plane
+  // to the cut's path (its waypoints joined within each part): a path cut
+  // short, or bridging visible surface, leaves surface far from it.
+  std::array<double, 6> gap{};
 };
+
+// Largest distance from any of `surface` to the polyline of `cut` (segments
+// only between waypoints of the same part).
+inline double coverage_gap(const std::vector<Vec3>& surface, const plan::Cut& cut) {
+  double worst = 0;
+  const auto& w = cut.waypoints;
+  for (const Vec3& q : surface) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      best = std::min(best, (q - w[i].p).norm());
+      if (i + 1 == w.size() || w[i + 1].part != w[i].part) continue;
+      const Vec3 d = w[i + 1].p - w[i].p;
+      const double len2 = d.squaredNorm();
+      if (len2 <= 0) continue;
+      const double u = std::clamp((q - w[i].p).dot(d) / len2, 0.0, 1.0);
+      best = std::min(best, (q - (w[i].p + u * d)).norm());
+    }
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
 
 inline sim::CarcassModel carcass_of(int family, std::uint64_t seed) {
   return family == 1 ? sim::CarcassModel::random(seed) : sim::CarcassModel::random_family2(seed);
@@ -45,9 +71,10 @@ struct PlanFigures {
 // `figures` with what the plan says when given. The caller sets family,
 // seed and noise.
 inline AccuracySample plan_and_measure(const config::CellConfig& cfg, const sim::CarcassModel& carcass,
-                                       const sim::CarcassTruth& t, const sim::ScanSet& set, const Pose& X,
+                                       const sim::VisibleTruth& vt, const sim::ScanSet& set, const Pose& X,
                                        const Pose& Y, PlanFigures* figures = nullptr) {
   AccuracySample s;
+  const sim::CarcassTruth& t = vt.truth;
   plan::PlanParams prm = app::plan_params_from_config(cfg, Y);
   prm.check_reach = false;  // geometry only: reach is plan_reach_test's
   auto planner = std::make_unique<plan::Planner>(prm);
@@ -73,15 +100,17 @@ inline AccuracySample plan_and_measure(const config::CellConfig& cfg, const sim:
         L.centre.y() - t.centre.y());
   s.landmark = {std::abs(L.z_neck - t.z_neck), std::abs(L.z_foreleg - t.z_foreleg), std::abs(L.z_hindleg - t.z_hindleg),
                 (L.centre - t.centre.head<2>()).norm()};
-  std::array<double, 6> zt{};
-  zt[0] = t.z_neck + cfg.cutting.neck_ratio * (t.z_foreleg - t.z_neck);
-  for (std::size_t i = 0; i < 5; ++i) zt[i + 1] = t.z_foreleg + cfg.cutting.ratios[i] * (t.z_hindleg - t.z_foreleg);
   const std::array<int, 6> ids{1, 3, 4, 5, 6, 7};
   std::array<double, 6> zp{};
   for (std::size_t k = 0; k < 6; ++k) {
-    zp[k] = p.cuts[static_cast<std::size_t>(ids[k] - 1)].plane_point.z();
-    s.plane[k] = std::abs(zp[k] - zt[k]);
+    const plan::Cut& cut = p.cuts[static_cast<std::size_t>(ids[k] - 1)];
+    zp[k] = cut.plane_point.z();
+    s.plane[k] = std::abs(zp[k] - vt.cut_z[k]);
+    s.gap[k] = coverage_gap(vt.cut_slabs[k], cut);
   }
+  if (std::getenv("OVICUT_ACCURACY_VERBOSE"))
+    std::printf("  coverage gaps (cuts 1, 3-7) %.1f %.1f %.1f %.1f %.1f %.1f mm\n", s.gap[0], s.gap[1], s.gap[2],
+                s.gap[3], s.gap[4], s.gap[5]);
   for (std::size_t c = 0; c < p.cuts.size(); ++c)
     for (const auto& w : p.cuts[c].waypoints) s.surf[c] = std::max(s.surf[c], carcass.distance_to_surface(w.p));
   if (figures) *figures = PlanFigures{L.z_neck, L.z_foreleg, L.z_hindleg, L.centre, zp};
@@ -104,7 +133,7 @@ inline AccuracySample measure(int family, std::uint64_t seed, double noise_mm) {
   } else {
     if (std::getenv("OVICUT_ACCURACY_VERBOSE"))
       std::printf("family %d seed %llu noise %.1f: ", family, static_cast<unsigned long long>(seed), noise_mm);
-    s = plan_and_measure(cfg, carcass, truth->truth, set, cfg.sim.true_X, cfg.sim.true_Y);
+    s = plan_and_measure(cfg, carcass, *truth, set, cfg.sim.true_X, cfg.sim.true_Y);
   }
   s.family = family;
   s.noise_mm = noise_mm;

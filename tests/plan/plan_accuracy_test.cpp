@@ -32,13 +32,16 @@ struct Case {
   double noise;
 };
 
-// The goals, and the measured numbers: docs/planning.md.
-constexpr double kLandmarkMm = 1.0, kPlaneMm = 1.0, kPathMm = 1.5;
+// The goals, and the measured numbers: docs/planning.md. kCoverageMm: every
+// visible point of a cut plane's slab within one waypoint spacing of the
+// path, so a path stops at most that short of the visible edge and bridges
+// no visible surface.
+constexpr double kLandmarkMm = 1.0, kPlaneMm = 1.0, kPathMm = 1.5, kCoverageMm = 10.0;
 
 class PlanAccuracy : public ::testing::TestWithParam<Case> {};
 
 void print_table(const Case& c, const std::vector<test::AccuracySample>& v) {
-  std::vector<std::vector<double>> cols(4 + 6 + 7);
+  std::vector<std::vector<double>> cols(4 + 6 + 7 + 6);
   int refused = 0;
   for (const auto& s : v) {
     if (s.refused) {
@@ -48,10 +51,12 @@ void print_table(const Case& c, const std::vector<test::AccuracySample>& v) {
     for (std::size_t i = 0; i < 4; ++i) cols[i].push_back(s.landmark[i]);
     for (std::size_t i = 0; i < 6; ++i) cols[4 + i].push_back(s.plane[i]);
     for (std::size_t i = 0; i < 7; ++i) cols[10 + i].push_back(s.surf[i]);
+    for (std::size_t i = 0; i < 6; ++i) cols[17 + i].push_back(s.gap[i]);
   }
   static const char* kNames[] = {"z_neck",  "z_foreleg", "z_hindleg", "centre (xy)", "plane 1", "plane 3",
                                  "plane 4", "plane 5",   "plane 6",   "plane 7",     "path 1",  "path 2",
-                                 "path 3",  "path 4",    "path 5",    "path 6",      "path 7"};
+                                 "path 3",  "path 4",    "path 5",    "path 6",      "path 7",  "gap 1",
+                                 "gap 3",   "gap 4",     "gap 5",     "gap 6",       "gap 7"};
   std::printf("family %d, noise %.1f mm: %zu carcasses, %d refused\n", c.family, c.noise, v.size(), refused);
   std::printf("| error (mm) | median | p95 | max |\n| --- | --- | --- | --- |\n");
   for (std::size_t i = 0; i < cols.size(); ++i) {
@@ -79,6 +84,7 @@ TEST_P(PlanAccuracy, WithinTheSpecOrRefusedWithAReason) {
     for (std::size_t k = 0; k < 3; ++k) EXPECT_LE(s.landmark[k], kLandmarkMm) << "landmark " << k;
     for (std::size_t k = 0; k < 6; ++k) EXPECT_LE(s.plane[k], kPlaneMm) << "plane " << k;
     for (std::size_t k = 0; k < 7; ++k) EXPECT_LE(s.surf[k], kPathMm) << "cut " << k + 1;
+    for (std::size_t k = 0; k < 6; ++k) EXPECT_LE(s.gap[k], kCoverageMm) << "coverage of cut plane " << k;
   }
   print_table(c, v);
 }

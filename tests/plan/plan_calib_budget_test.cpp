@@ -147,7 +147,7 @@ std::vector<BudgetSample> measure_budget(int family, std::uint64_t seed, const s
   if (auto r = sim::simulate_scans(cfg, carcass, seed, set); !r) return fail("scans: " + r.error());
   test::PlanFigures f_true;
   const test::AccuracySample with_true =
-      test::plan_and_measure(cfg, carcass, truth->truth, set, cfg.sim.true_X, cfg.sim.true_Y, &f_true);
+      test::plan_and_measure(cfg, carcass, *truth, set, cfg.sim.true_X, cfg.sim.true_Y, &f_true);
   const double x_error_deg = env_double("OVICUT_BUDGET_X_ERROR_DEG", 0.0);
   for (BudgetSample& b : out) {
     b.with_true = with_true;
@@ -164,7 +164,7 @@ std::vector<BudgetSample> measure_budget(int family, std::uint64_t seed, const s
           family, static_cast<unsigned long long>(seed), b.calib_scale, b.calib.x_rot_deg, b.calib.x_mm,
           b.calib.y_rot_deg, b.calib.y_mm, b.calib.map_max_mm);
     test::PlanFigures f;
-    b.with_solved = test::plan_and_measure(cfg, carcass, truth->truth, set, c->X, c->Y, &f);
+    b.with_solved = test::plan_and_measure(cfg, carcass, *truth, set, c->X, c->Y, &f);
     if (b.with_true.refused || b.with_solved.refused) continue;
     b.share = {std::abs(f.z_neck - f_true.z_neck), std::abs(f.z_foreleg - f_true.z_foreleg),
                std::abs(f.z_hindleg - f_true.z_hindleg), (f.centre - f_true.centre).norm()};
