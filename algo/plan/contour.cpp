@@ -173,7 +173,6 @@ ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const Con
     members_.clear();
     for (std::size_t i = 0; i < nodes_.size(); ++i)
       if (nodes_[i].comp == c) members_.push_back(static_cast<std::uint32_t>(i));
-    if (members_.size() < 2) continue;
     dijkstra(members_[0], members_, gap2);
     std::uint32_t a = members_[0];
     for (std::uint32_t m : members_)
@@ -182,7 +181,6 @@ ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const Con
     std::uint32_t b = a;
     for (std::uint32_t m : members_)
       if (len_[m] > len_[b]) b = m;
-    if (len_[b] < prm.min_part_length_mm) continue;
     chain_.clear();
     for (std::uint32_t u = b; u != std::numeric_limits<std::uint32_t>::max(); u = prev_[u]) chain_.push_back(u);
     // chain_ runs b..a; orient low-y end first.
@@ -210,10 +208,7 @@ ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const Con
         extend_end(slab, rs[0], rs[std::min<std::size_t>(2, rs.size() - 1)], prm.node_mm);
         extend_end(slab, rs[rs.size() - 1], rs[rs.size() - 1 - std::min<std::size_t>(2, rs.size() - 1)], prm.node_mm);
       }
-      double piece_len = 0;
-      for (std::size_t i = 1; i < rs.size(); ++i) piece_len += (rs[i] - rs[i - 1]).norm();
       p0 = p1;
-      if (piece_len < prm.min_part_length_mm) continue;
       sampled.clear();
       if (!resample_polyline<Eigen::Vector2d>(rs, prm.spacing_mm, sampled)) return ContourStatus::Full;
       // inward normal: z x tangent, sign chosen so the outward side faces the scanners.

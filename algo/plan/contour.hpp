@@ -23,6 +23,11 @@
 //    A link in the chain longer than 3 cells is a gap in the surface (the
 //    crotch between the hind legs, say): the chain is split there into
 //    pieces, each its own part, so no waypoint is placed in the gap.
+//    Every part and piece is kept however short, one of a single node (one
+//    cell) as a single waypoint: a cut is never shortened silently, and
+//    the short parts measured were surface the plane crosses, within 0.1 mm
+//    of the true surface (docs/planning.md); strays are the outlier
+//    filter's to remove.
 // 4. The chain is smoothed (3-node moving average, ends kept) and oriented
 //    from its low-y end to its high-y end (or the reverse, start_low_y =
 //    false); parts are covered in turn, the low-y part first.
@@ -48,7 +53,6 @@ struct ContourParams {
   double spacing_mm = 10;
   double part_gap_mm = 25;
   double node_mm = 4;
-  double min_part_length_mm = 30;  // shorter parts (stray islands) are dropped
   bool start_low_y = true;
   Eigen::Vector2d facing = Eigen::Vector2d::UnitX();
 };

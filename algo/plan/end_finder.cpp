@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "algo/plan/band_support.hpp"
+
 namespace ovicut::plan {
 namespace {
 constexpr double kMarginMm = 8.0;         // candidates beyond the band: the band's points need neighbours
@@ -73,6 +75,7 @@ void EndFinder::reserve(std::size_t max_candidates) {
   dist_.reserve(cap_);
   good_.reserve(cap_);
   next_.reserve(cap_);
+  area_.reserve(cap_);
 }
 
 TipStatus EndFinder::find(const TipCloud& in, const Eigen::Vector2d& centre, double z_lo, double z_hi, int side,
@@ -110,6 +113,7 @@ TipStatus EndFinder::find(const TipCloud& in, const Eigen::Vector2d& centre, dou
   double w = 0, szz = 0;
   Vec3 s = Vec3::Zero();
   std::size_t m = 0;
+  area_.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     if (!good_[i] || dist_[i] < band) continue;
     // local-density area: the squared distance to the k-th nearest good
@@ -126,6 +130,7 @@ TipStatus EndFinder::find(const TipCloud& in, const Eigen::Vector2d& centre, dou
     }
     if (near.back() >= 1e30f) continue;  // fewer than k neighbours: not a surface patch
     const double a = near.back();
+    area_[i] = a;
     const Vec3 p = cand_[i].cast<double>();
     w += a;
     s += a * p;
@@ -136,6 +141,11 @@ TipStatus EndFinder::find(const TipCloud& in, const Eigen::Vector2d& centre, dou
   out.tip = s / w;
   out.points = m;
   out.sd_z = std::sqrt(std::max(0.0, szz / w - out.tip.z() * out.tip.z()));
+  const BandShape shape = band_shape(cand_, area_, out.tip);
+  out.end_fitted = shape.fitted;
+  out.end_centre = shape.end_centre;
+  out.end_radius = shape.end_radius;
+  out.centroid_shift_z = shape.centroid_shift_z;
   return TipStatus::Ok;
 }
 

@@ -59,6 +59,13 @@ struct TipEstimate {
   std::size_t points = 0;  // in the band
   double sd_z = 0;         // area-weighted standard deviation of z in the band
   double d_max = 0;        // the largest distance from the centre line
+  // Completeness of the band (band_support.hpp): the centre and radius of
+  // the round end (sphere) fitted to the band, and the band centroid's
+  // height minus that centre's: the centroid's shift by what is not seen.
+  bool end_fitted = false;  // false: the band fits no sphere
+  Vec3 end_centre = Vec3::Zero();
+  double end_radius = 0;
+  double centroid_shift_z = 0;
 };
 
 enum class TipStatus { Ok, TooManyCandidates, Empty };
@@ -96,6 +103,7 @@ class EndFinder {
   std::vector<cloud::Point> cand_;
   std::vector<double> dist_;
   std::vector<std::uint8_t> good_, next_;
+  std::vector<double> area_;  // a band point's area (0: not in the band)
 };
 
 }  // namespace ovicut::plan

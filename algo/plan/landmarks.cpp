@@ -104,8 +104,9 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
                                    "a foreleg reaches at least %.0f mm",
                                    s == 0 ? "low-y" : "high-y", reach, need));
   }
+  std::array<TipEstimate, 2> tip_est{};
   for (std::size_t s = 0; s < 2; ++s) {
-    TipEstimate tip;
+    TipEstimate& tip = tip_est[s];
     const TipStatus st = tips.find(tip_cloud, c, z_neck, top, static_cast<int>(s), far[s].back(), prm.tip_band_mm, tip);
     static constexpr std::array<const char*, 2> kSide{"low-y", "high-y"};
     if (st == TipStatus::TooManyCandidates)
@@ -117,6 +118,7 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
                                    "foreleg tip on the %s side not supported: no surface patch at its end", kSide[s]));
     lm.foreleg_tip[s] = tip.tip;
     lm.support[2 + s] = LandmarkSupport{tip.points, tip.sd_z};
+    lm.tip_band[s] = TipBandSupport{tip.centroid_shift_z, tip.end_radius};
   }
   lm.z_foreleg = 0.5 * (lm.foreleg_tip[0].z() + lm.foreleg_tip[1].z());
   // Support: enough points under each tip and at the neck's end (the
@@ -132,6 +134,9 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
       if (k != 4 && sp.points < min_n) return unexpected(unsupported(kNames[k], sp, "too few points"));
     }
   }
+  // and each tip's band seen whole (band_support.hpp)
+  for (std::size_t s = 0; s < 2; ++s)
+    if (auto ok = check_tip_band(tip_est[s], s, prm); !ok) return unexpected(ok.error());
   if (!(lm.z_neck < lm.z_foreleg && lm.z_foreleg < lm.z_hindleg))
     return unexpected(make_error(PlanErrorCode::LandmarksOutOfOrder,
                                  "landmarks out of order: z_neck %.1f, z_foreleg %.1f, z_hindleg %.1f mm "
@@ -143,6 +148,23 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
                                  "height out of range: z_hindleg - z_neck = %.0f mm, allowed %.0f..%.0f mm", height,
                                  prm.height_min_mm, prm.height_max_mm));
   return lm;
+}
+
+Expected<void, PlanError> check_tip_band(const TipEstimate& tip, std::size_t side, const PlanParams& prm) {
+  static constexpr std::array<const char*, 2> kSide{"low-y", "high-y"};
+  const char* name = kSide[side < 2 ? side : 1];
+  if (!tip.end_fitted)
+    return unexpected(make_error(PlanErrorCode::LandmarkUnsupported,
+                                 "foreleg tip on the %s side not supported: its band (%zu points) fits no round end",
+                                 name, tip.points));
+  const double shift = tip.centroid_shift_z;
+  if (std::abs(shift) > prm.max_tip_centroid_shift_mm)
+    return unexpected(make_error(PlanErrorCode::LandmarkUnsupported,
+                                 "foreleg tip on the %s side not supported: band centroid %.1f mm %s the centre of its "
+                                 "round end (r %.1f mm, %zu points): the band's %s part is not seen",
+                                 name, std::abs(shift), shift > 0 ? "above" : "below", tip.end_radius, tip.points,
+                                 shift > 0 ? "lower" : "upper"));
+  return {};
 }
 
 std::array<double, 6> cut_heights(const Landmarks& lm, const PlanParams& prm) {

@@ -17,8 +17,7 @@
 // Refused (error value): empty cloud, a missing foreleg, landmarks out of
 // order (z_neck < z_foreleg < z_hindleg), height outside the envelope, a
 // landmark not supported (Landmarks::support: too few points for a tip or
-// the neck, or a tip height whose standard error exceeds
-// max_landmark_sem_mm).
+// the neck; a tip whose band is not seen whole: check_tip_band).
 // The width and facing checks need cut 4's path and are done by the planner.
 #include <span>
 
@@ -38,6 +37,12 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
 // The same with the tips on the filtered cloud alone (nothing to put back).
 Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
                                               const PlanParams& prm);
+
+// A foreleg tip (side 0: low-y, 1: high-y) is refused when its band is not
+// seen whole (band_support.hpp): its centroid more than
+// max_tip_centroid_shift_mm above or below the centre of the round end
+// fitted to it, or no round end fits.
+Expected<void, PlanError> check_tip_band(const TipEstimate& tip, std::size_t side, const PlanParams& prm);
 
 // The heights of cuts 1, 3, 4, 5, 6, 7 (in that order) from the landmarks.
 std::array<double, 6> cut_heights(const Landmarks& lm, const PlanParams& prm);

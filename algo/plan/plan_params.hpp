@@ -22,6 +22,14 @@ struct PlanParams : CuttingParams {
   // in a foreleg's tip band, points within 1 mm of the neck's end.
   int min_tip_points = 12;
   int min_neck_points = 4;
+  // A foreleg tip is refused when its band's centroid lies more than this
+  // above or below the centre of the round end fitted to the band
+  // (band_support.hpp: the centroid's shift by a part of the band that is
+  // not seen). z_foreleg is the mean of the two tips, so a tip shifted by
+  // 2 mm moves it by 1 mm, the landmark goal, on its own: a plan with a
+  // larger shift cannot be trusted to the goal (docs/planning.md,
+  // "Accuracy against the spec's truth": derivation and refusal rate).
+  double max_tip_centroid_shift_mm = 2.0;
   // capacities
   std::size_t max_points = 300000 * 32;  // points read (merged)
   std::size_t max_waypoints_per_cut = 400;

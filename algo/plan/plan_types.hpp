@@ -24,6 +24,14 @@ struct LandmarkSupport {
   double spread_mm = 0;
 };
 
+// How completely a foreleg tip's band is seen (band_support.hpp): its
+// centroid's height minus the height of the centre of the round end fitted
+// to it (the centroid's shift by what is not seen), and that end's radius.
+struct TipBandSupport {
+  double centroid_shift_z_mm = 0;
+  double end_radius_mm = 0;
+};
+
 struct Landmarks {
   double z_neck = 0, z_foreleg = 0, z_hindleg = 0;
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();             // centre line (x, y) in {O2}
@@ -33,6 +41,7 @@ struct Landmarks {
   double z_min = 0, z_max = 0;  // extent of the filtered cloud
   // [0] centre line, [1] z_neck, [2] foreleg tip low-y, [3] foreleg tip high-y, [4] z_hindleg
   std::array<LandmarkSupport, 5> support{};
+  std::array<TipBandSupport, 2> tip_band{};  // [0] low-y, [1] high-y
 };
 
 // One tool pose on a path. p is on the carcass surface (plan.json "p"); the

@@ -168,5 +168,56 @@ TEST(Contour, CoversSeparatePartsLowYFirst) {
   for (std::size_t i = switch_at; i < out.size(); ++i) EXPECT_GT(out[i].p.y(), 0) << i;
 }
 
+// A short part of the slab (a 12 mm patch 40 mm off the flank, apart by more
+// than part_gap_mm) is surface the plane crosses: kept as its own part, not
+// dropped (the cut is never shortened silently).
+TEST(Contour, KeepsAShortSeparatePart) {
+  auto pts = arc(1400, 0, 150, -1.0, 1.0, 1000);
+  for (int i = 0; i <= 12; ++i)
+    for (int dz = -1; dz <= 1; ++dz)
+      pts.emplace_back(1590.0f, static_cast<float>(i - 6), static_cast<float>(1000 + dz));
+  plan::ContourTracer t;
+  t.reserve(pts.size(), 4096, 400);
+  std::vector<plan::ContourPoint> out;
+  out.reserve(400);
+  plan::ContourParams prm;
+  prm.z0 = 1000;
+  int parts = 0;
+  ASSERT_EQ(t.trace(pts, prm, out, parts), plan::ContourStatus::Ok);
+  EXPECT_EQ(parts, 2);
+  int on_patch = 0;
+  for (const auto& c : out)
+    if (c.p.x() > 1585) {
+      ++on_patch;
+      EXPECT_NEAR(c.p.y(), 0.0, 7.0);
+    }
+  EXPECT_GE(on_patch, 2);
+}
+
+// A patch of a single cell apart from the rest is kept too, as a part of one
+// waypoint on it (not dropped).
+TEST(Contour, KeepsASingleCellPartAsOneWaypoint) {
+  auto pts = arc(1400, 0, 150, -1.0, 1.0, 1000);
+  for (int dz = -1; dz <= 1; ++dz) pts.emplace_back(1590.5f, 0.5f, static_cast<float>(1000 + dz));
+  plan::ContourTracer t;
+  t.reserve(pts.size(), 4096, 400);
+  std::vector<plan::ContourPoint> out;
+  out.reserve(400);
+  plan::ContourParams prm;
+  prm.z0 = 1000;
+  int parts = 0;
+  ASSERT_EQ(t.trace(pts, prm, out, parts), plan::ContourStatus::Ok);
+  EXPECT_EQ(parts, 2);
+  int on_patch = 0;
+  for (const auto& c : out)
+    if (c.p.x() > 1585) {
+      ++on_patch;
+      EXPECT_NEAR(c.p.x(), 1590.5, 0.1);
+      EXPECT_NEAR(c.p.y(), 0.5, 0.1);
+      EXPECT_NEAR(c.inward.norm(), 1.0, 1e-9);
+    }
+  EXPECT_EQ(on_patch, 1);
+}
+
 }  // namespace
 }  // namespace ovicut

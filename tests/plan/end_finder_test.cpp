@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "algo/plan/end_finder.hpp"
+#include "algo/plan/landmarks.hpp"
 
 namespace ovicut::plan {
 namespace {
@@ -75,6 +77,41 @@ TEST(ForelegTip, FarEndRemovedByTheFilterIsPutBackStraysAreNot) {
   for (std::size_t i = 0; i < pts.size(); ++i)
     if (kept[i]) kept_only.push_back(pts[i]);
   EXPECT_LT(find(kept_only, {}, kFar + kR - 1.5).d_max, kFar + kR - 1.0);
+}
+
+// A whole band on a round end: the fitted end is the sphere, the centroid at
+// its centre's height, the tip not refused.
+TEST(TipBand, WholeBandIsNotRefused) {
+  std::vector<cloud::Point> pts;
+  add_sphere(pts, 9000, -kR, 0.0);
+  const TipEstimate t = find(pts, {}, kFar + kR);
+  ASSERT_TRUE(t.end_fitted);
+  EXPECT_NEAR(t.end_radius, kR, 0.3);
+  EXPECT_NEAR(t.end_centre.z(), 0.0, 0.2);
+  EXPECT_NEAR(t.centroid_shift_z, 0.0, 0.3);
+  EXPECT_TRUE(check_tip_band(t, 1, PlanParams{}).has_value());
+}
+
+// A hole over the lower half of the band (the rest of the end seen): the
+// centroid rises by ~4 a / (3 pi) (a ~ 14 mm, the band's radius across);
+// the fitted end still finds the centre, so the shift shows it and the tip
+// is refused naming the side and why.
+TEST(TipBand, BandWithItsLowerHalfHiddenIsRefused) {
+  std::vector<cloud::Point> all, pts;
+  add_sphere(all, 9000, -kR, 0.0);
+  for (const auto& p : all)
+    if (!(p.z() < 0 && std::hypot(p.x(), p.y()) >= kFar + kR - 5.5)) pts.push_back(p);
+  const TipEstimate t = find(pts, {}, kFar + kR);
+  ASSERT_TRUE(t.end_fitted);
+  EXPECT_GT(t.tip.z(), 3.0);  // what the refusal keeps out of a plan
+  EXPECT_NEAR(t.end_centre.z(), 0.0, 1.0);
+  EXPECT_NEAR(t.centroid_shift_z, t.tip.z(), 1.0);
+  const auto r = check_tip_band(t, 1, PlanParams{});
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, PlanErrorCode::LandmarkUnsupported);
+  const std::string m = r.error().message.data();
+  EXPECT_EQ(m.rfind("foreleg tip on the high-y side not supported", 0), 0u) << m;
+  EXPECT_NE(m.find("lower part is not seen"), std::string::npos) << m;
 }
 
 TEST(ExtremeHeight, LowestEndRemovedByTheFilterIsPutBackStraysAreNot) {

@@ -2,10 +2,12 @@
 // against the carcass model's truth (spec cutting-scheme.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <string>
 
 #include "algo/kinematics/opw.hpp"
 #include "algo/plan/landmarks.hpp"
@@ -130,7 +132,14 @@ TEST_P(PlanSim, RandomCarcassesMatchTheTruth) {
     auto res = planner->plan(in);
     if (!res) {
       ++refused;
-      ADD_FAILURE() << "carcass " << seed << ": " << res.error().message.data();
+      // A tip whose band is not seen whole is refused by design (the check,
+      // band_support.hpp; measured on carcasses 1032, 1041: that tip 4.6
+      // and 2.1 mm off the truth): not an error, as in plan_accuracy_test.
+      // Any other refusal is.
+      const std::string m = res.error().message.data();
+      std::printf("refused: carcass %llu: %s\n", static_cast<unsigned long long>(seed), m.c_str());
+      if (m.find("foreleg tip on the") != 0 || m.find("part is not seen") == std::string::npos)
+        ADD_FAILURE() << "carcass " << seed << ": " << m;
       continue;
     }
     SCOPED_TRACE("carcass seed " + std::to_string(seed));
@@ -138,6 +147,8 @@ TEST_P(PlanSim, RandomCarcassesMatchTheTruth) {
   }
   std::printf("max errors: landmarks %.2f mm, cut planes %.2f mm, waypoints to surface %.2f mm; refused %d\n", st.lm,
               st.plane, st.surf, refused);
+  // measured 2 of 50 (docs/planning.md); more than 2 in a batch is a regression
+  EXPECT_LE(refused, std::max(1, kPerBatch / 5)) << "refused in this batch";
 }
 
 // Refusals, on the nominal carcass: each names what is wrong; reachability

@@ -1,8 +1,11 @@
 // landmarks.support and its refusal (algo/plan/landmarks.cpp): an accepted
 // plan reports each landmark's support, and a landmark with fewer points
-// than its minimum is refused by name (LandmarkUnsupported), never planned.
+// than its minimum, or a foreleg tip whose band is not seen whole
+// (band_support.hpp), is refused by name (LandmarkUnsupported), never
+// planned.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -16,8 +19,11 @@ struct Planned {
   sim::ScanSet set;
   cloud::VoxelGrid grid;
   std::size_t points_in = 0;
-  Planned() {
-    EXPECT_TRUE(sim::simulate_scans(cfg, sim::CarcassModel::random(31), 31, set).has_value());
+  Planned() : Planned(sim::CarcassModel::random(31), 31) {}
+  Planned(const sim::CarcassModel& carcass, std::uint64_t seed, double noise_mm = -1, double hole_fraction = -1) {
+    if (noise_mm >= 0) cfg.sim.scanner_noise_mm = noise_mm;
+    if (hole_fraction >= 0) cfg.sim.hole_fraction = hole_fraction;
+    EXPECT_TRUE(sim::simulate_scans(cfg, carcass, seed, set).has_value());
     const auto prm = app::plan_params_from_config(cfg, cfg.sim.true_Y);
     grid.reserve(prm.max_voxels, static_cast<float>(prm.voxel_mm));
     points_in = test::merge_set(cfg, set, grid);
@@ -74,6 +80,27 @@ TEST(LandmarkSupport, TooFewNeckPointsRefusesNamingTheNeck) {
   ASSERT_FALSE(r.has_value());
   EXPECT_EQ(r.error().code, plan::PlanErrorCode::LandmarkUnsupported);
   EXPECT_EQ(std::string(r.error().message.data()).rfind("z_neck not supported", 0), 0u) << r.error().message.data();
+}
+
+// Family 2, seed 5040 at 0.3 mm noise: a simulated scanner hole hides the
+// lower half of the low-y tip's band (z_foreleg 2.1 mm off the truth when
+// planned; docs/planning.md). Refused naming that tip and why. With the
+// holes off the low-y tip passes the check (its shift is the hole's); the
+// high-y tip's band is seen lopsided by the scan poses themselves (shift
+// 2.5 mm with or without holes) and refused: a known limit, docs/planning.md.
+TEST(LandmarkSupport, TipHiddenByAHoleRefusesNamingTheTip) {
+  const auto carcass = sim::CarcassModel::random_family2(5040);
+  Planned holed(carcass, 5040, 0.3);
+  auto r = holed.plan(params(holed.cfg));
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, plan::PlanErrorCode::LandmarkUnsupported);
+  const std::string m = r.error().message.data();
+  EXPECT_EQ(m.rfind("foreleg tip on the low-y side not supported: band centroid", 0), 0u) << m;
+  EXPECT_NE(m.find("lower part is not seen"), std::string::npos) << m;
+  Planned whole(carcass, 5040, 0.3, 0.0);
+  auto w = whole.plan(params(whole.cfg));
+  const std::string mw = w ? std::string() : std::string(w.error().message.data());
+  EXPECT_EQ(mw.find("low-y"), std::string::npos) << mw;
 }
 
 }  // namespace
