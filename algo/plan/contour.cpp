@@ -9,6 +9,11 @@
 #include "algo/plan/resample.hpp"
 
 namespace ovicut::plan {
+namespace {
+// A piece shorter than this is not continued over sparse points, and is
+// dropped where a longer part's path covers it (drop_covered_short_pieces).
+constexpr double kShortPieceMm = 30.0;
+}  // namespace
 
 void ContourTracer::reserve(std::size_t max_slab_points, std::size_t max_nodes, std::size_t max_out) {
   tmp_.reserve(max_out);
@@ -112,6 +117,35 @@ void ContourTracer::onto_plane(double z0, double node_mm) {
   for (std::size_t i = 0; i < nodes_.size(); ++i) nodes_[i].xy += Eigen::Vector2d(cost_[i], len_[i]);
 }
 
+// A short piece every point of which lies within 1.5 cells of a longer
+// part's path is surface that path already covers (its end continued over
+// it): dropped, not cut twice. Any other piece stays a part of its own.
+void ContourTracer::drop_covered_short_pieces(double node_mm) {
+  const double r2 = 2.25 * node_mm * node_mm;
+  auto covered = [&](const Eigen::Vector3d& q) {
+    for (const Part& o : part_list_) {
+      if (o.short_piece) continue;
+      for (std::size_t i = o.first; i < o.first + o.count; ++i) {
+        const Eigen::Vector2d a = tmp_[i].p.head<2>(), d = q.head<2>() - a;
+        if (d.squaredNorm() <= r2) return true;
+        if (i + 1 == o.first + o.count) continue;
+        const Eigen::Vector2d e = tmp_[i + 1].p.head<2>() - a;
+        const double u = std::clamp(d.dot(e) / std::max(e.squaredNorm(), 1e-12), 0.0, 1.0);
+        if ((d - u * e).squaredNorm() <= r2) return true;
+      }
+    }
+    return false;
+  };
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < part_list_.size(); ++k) {
+    const Part& pt = part_list_[k];
+    bool all = pt.short_piece;
+    for (std::size_t i = pt.first; all && i < pt.first + pt.count; ++i) all = covered(tmp_[i].p);
+    if (!all) part_list_[kept++] = pt;
+  }
+  part_list_.resize(kept);
+}
+
 ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const ContourParams& prm,
                                    std::vector<ContourPoint>& out, int& parts, std::span<const cloud::Point> sparse) {
   out.clear();
@@ -173,7 +207,6 @@ ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const Con
     members_.clear();
     for (std::size_t i = 0; i < nodes_.size(); ++i)
       if (nodes_[i].comp == c) members_.push_back(static_cast<std::uint32_t>(i));
-    if (members_.size() < 2) continue;
     dijkstra(members_[0], members_, gap2);
     std::uint32_t a = members_[0];
     for (std::uint32_t m : members_)
@@ -182,7 +215,6 @@ ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const Con
     std::uint32_t b = a;
     for (std::uint32_t m : members_)
       if (len_[m] > len_[b]) b = m;
-    if (len_[b] < prm.min_part_length_mm) continue;
     chain_.clear();
     for (std::uint32_t u = b; u != std::numeric_limits<std::uint32_t>::max(); u = prev_[u]) chain_.push_back(u);
     // chain_ runs b..a; orient low-y end first.
@@ -213,11 +245,11 @@ ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const Con
       double piece_len = 0;
       for (std::size_t i = 1; i < rs.size(); ++i) piece_len += (rs[i] - rs[i - 1]).norm();
       p0 = p1;
-      if (piece_len < prm.min_part_length_mm) continue;
-      // Only a part's own length decides whether it is one: a short piece
-      // continued over sparse points would cover again what its neighbour's
-      // continuation covers.
-      if (rs.size() >= 3) {
+      // Only a piece of a part's length is continued: a short piece
+      // continued over sparse points would cover again what its
+      // neighbour's continuation covers (it is dropped below if it is).
+      const bool short_piece = piece_len < kShortPieceMm;
+      if (!short_piece && rs.size() >= 3) {
         continue_over_sparse(slab, sparse, rs, true, prm.sparse_end);
         continue_over_sparse(slab, sparse, rs, false, prm.sparse_end);
       }
@@ -238,9 +270,10 @@ ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const Con
       if (facing_score < 0)
         for (std::size_t i = first; i < tmp_.size(); ++i) tmp_[i].inward = -tmp_[i].inward;
       if (part_list_.size() == part_list_.capacity()) return ContourStatus::Full;
-      part_list_.push_back({first, tmp_.size() - first, tmp_[first].p.y()});
+      part_list_.push_back({first, tmp_.size() - first, tmp_[first].p.y(), short_piece});
     }
   }
+  drop_covered_short_pieces(prm.node_mm);
   if (part_list_.empty()) return ContourStatus::NoPath;
   std::sort(part_list_.begin(), part_list_.end(), [&](const Part& l, const Part& r) {
     return prm.start_low_y ? l.y_start < r.y_start : l.y_start > r.y_start;
