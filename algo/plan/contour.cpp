@@ -13,6 +13,8 @@ namespace {
 // A piece shorter than this is not continued over sparse points, and is
 // dropped where a longer part's path covers it (drop_covered_short_pieces).
 constexpr double kShortPieceMm = 30.0;
+// A node whose own points' mean height is this near z0 is on the plane.
+constexpr double kOnPlaneMm = 1.0;
 }  // namespace
 
 void ContourTracer::reserve(std::size_t max_slab_points, std::size_t max_nodes, std::size_t max_out) {
@@ -28,6 +30,11 @@ void ContourTracer::reserve(std::size_t max_slab_points, std::size_t max_nodes, 
   prev_.resize(max_nodes);
   done_.resize(max_nodes);
   poly_.reserve(max_nodes);
+  branch_.reserve(max_nodes);
+  merged_.reserve(max_nodes);
+  handled_.resize(max_nodes);
+  long_piece_.resize(max_nodes);
+  covered_xy_.reserve(max_nodes);
   part_list_.reserve(max_nodes);
 }
 
@@ -95,6 +102,10 @@ void ContourTracer::onto_plane(double z0, double node_mm) {
       if ((o.xy - nodes_[i].xy).squaredNorm() <= r2) s += o.s, ss += o.ss, n += o.n;
     cost_[i] = 0;  // scratch (cost_, len_): the move in x and y, applied below
     len_[i] = 0;
+    // On the plane: its own points straddle z0, or the fitted surface meets
+    // z0 within the allowed move (set below).
+    const double own_dz = z0 - (nodes_[i].s.z() / nodes_[i].n + origin_.z());
+    nodes_[i].on_plane = std::abs(own_dz) <= kOnPlaneMm;
     if (n < 6) continue;
     const Eigen::Vector3d m = s / n;
     Eigen::Matrix3d C;
@@ -110,7 +121,9 @@ void ContourTracer::onto_plane(double z0, double node_mm) {
     if (nh < kMinHorizontalNormal || !nrm.allFinite()) continue;
     // own mean height; move in the tangent plane until z = z0
     const double dz = z0 - (nodes_[i].s.z() / nodes_[i].n + origin_.z());
-    const double a = std::clamp(-dz * nrm.z() / nh, -max_move, max_move);
+    const double a_free = -dz * nrm.z() / nh;
+    const double a = std::clamp(a_free, -max_move, max_move);
+    if (std::abs(a_free) <= max_move) nodes_[i].on_plane = true;
     cost_[i] = a * nrm.x() / nh;
     len_[i] = a * nrm.y() / nh;
   }
@@ -219,11 +232,24 @@ ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const Con
     for (std::uint32_t u = b; u != std::numeric_limits<std::uint32_t>::max(); u = prev_[u]) chain_.push_back(u);
     // chain_ runs b..a; orient low-y end first.
     if (nodes_[chain_.front()].xy.y() > nodes_[chain_.back()].xy.y()) std::reverse(chain_.begin(), chain_.end());
+    follow_branches(prm.node_mm);
     // A link longer than 3 cells is a gap in the surface: the chain is split
     // there and each piece resampled on its own (no waypoint in the gap).
     const double jump2 = 9.0 * prm.node_mm * prm.node_mm;
+    // Which chain nodes belong to a piece of a part's length: a continuation
+    // over sparse points stops where it reaches one of another piece (that
+    // surface is that piece's).
+    for (std::size_t q0 = 0; q0 < chain_.size();) {
+      std::size_t q1 = q0 + 1;
+      double len = 0;
+      while (q1 < chain_.size() && (nodes_[chain_[q1]].xy - nodes_[chain_[q1 - 1]].xy).squaredNorm() <= jump2)
+        len += (nodes_[chain_[q1]].xy - nodes_[chain_[q1 - 1]].xy).norm(), ++q1;
+      for (std::size_t i = q0; i < q1; ++i) long_piece_[i] = len >= kShortPieceMm ? 1 : 0;
+      q0 = q1;
+    }
     std::size_t p0 = 0;
     while (p0 < chain_.size()) {
+      const std::size_t piece_begin = p0;
       std::size_t p1 = p0 + 1;
       while (p1 < chain_.size() && (nodes_[chain_[p1]].xy - nodes_[chain_[p1 - 1]].xy).squaredNorm() <= jump2) ++p1;
       rs.clear();
@@ -250,8 +276,13 @@ ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const Con
       // neighbour's continuation covers (it is dropped below if it is).
       const bool short_piece = piece_len < kShortPieceMm;
       if (!short_piece && rs.size() >= 3) {
-        continue_over_sparse(slab, sparse, rs, true, prm.sparse_end);
-        continue_over_sparse(slab, sparse, rs, false, prm.sparse_end);
+        covered_xy_.clear();
+        for (std::size_t i = 0; i < chain_.size(); ++i)
+          if (long_piece_[i] && (i < piece_begin || i >= p0)) covered_xy_.push_back(nodes_[chain_[i]].xy);
+        SparseEndParams sp = prm.sparse_end;
+        sp.z0 = prm.z0;
+        continue_over_sparse(slab, sparse, covered_xy_, rs, true, sp);
+        continue_over_sparse(slab, sparse, covered_xy_, rs, false, sp);
       }
       sampled.clear();
       if (!resample_polyline<Eigen::Vector2d>(rs, prm.spacing_mm, sampled)) return ContourStatus::Full;

@@ -20,6 +20,12 @@
 //    steps along the contour rather than chords across a curl: the ends are
 //    found by two farthest-node searches (the graph's diameter). This follows
 //    a flank that curls back (y not monotonic) and needs no star shape.
+// 3b. Surface of the part that the chain passes by, farther than 1.5 cells
+//    from it (the visible wall of a groove between the hind legs, the root
+//    of a limb), is followed as an excursion: from the chain node nearest
+//    to it out along it to its far end, then on along the chain (usually
+//    across a gap, step 3's split, where the groove's other wall is not
+//    seen). So the path does not bridge visible surface the plane crosses.
 //    A link in the chain longer than 3 cells is a gap in the surface (the
 //    crotch between the hind legs, say): the chain is split there into
 //    pieces, each its own part, so no waypoint is placed in the gap.
@@ -90,6 +96,7 @@ class ContourTracer {
     Eigen::Vector3d s = Eigen::Vector3d::Zero();                           // sum of the points (relative to origin_)
     Eigen::Matrix<double, 6, 1> ss = Eigen::Matrix<double, 6, 1>::Zero();  // their second moments
     double n = 0;
+    bool on_plane = true;  // its surface meets z = z0 (onto_plane): what a branch may follow
   };
   // Moves each node's (x, y) to where its surface meets the plane z = z0
   // (step 1b in the file comment).
@@ -102,9 +109,15 @@ class ContourTracer {
     std::uint32_t idx;
   };
   void dijkstra(std::size_t src, const std::vector<std::uint32_t>& members, double gap2);
+  // Step 3b (contour_branches.cpp): surface of the part that the chain
+  // passes by (a groove's wall, a limb's root) followed as an excursion.
+  void follow_branches(double node_mm);
   std::vector<Key> keys_;
   std::vector<Node> nodes_;
   std::vector<std::uint32_t> members_, chain_, stack_;
+  std::vector<std::uint32_t> branch_, merged_;  // follow_branches' scratch
+  std::vector<char> handled_, long_piece_;      // per chain index: in a piece of a part's length
+  std::vector<Eigen::Vector2d> covered_xy_;     // other long pieces' nodes (the continuation stops there)
   std::vector<double> cost_, len_;
   std::vector<std::uint32_t> prev_;
   std::vector<char> done_;

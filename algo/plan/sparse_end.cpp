@@ -11,7 +11,8 @@ constexpr double kLateralSlack = 1.0;  // mm: noise across the strip
 }  // namespace
 
 std::size_t continue_over_sparse(std::span<const cloud::Point> slab, std::span<const cloud::Point> sparse,
-                                 std::vector<Eigen::Vector2d>& rs, bool at_front, const SparseEndParams& prm) {
+                                 std::span<const Eigen::Vector2d> covered, std::vector<Eigen::Vector2d>& rs,
+                                 bool at_front, const SparseEndParams& prm) {
   if (rs.size() < 3 || sparse.empty()) return 0;
   const std::size_t n = rs.size();
   Eigen::Vector2d end = at_front ? rs[0] : rs[n - 1];
@@ -27,6 +28,9 @@ std::size_t continue_over_sparse(std::span<const cloud::Point> slab, std::span<c
     Eigen::Vector2d next = end;
     for (const auto points : {slab, sparse})
       for (const auto& p : points) {
+        // near the plane only: on a sloped surface the slab's points lie up
+        // to slab_mm above or below it, and so off the cut in x and y
+        if (std::abs(p.z() - prm.z0) > prm.near_plane_mm) continue;
         const Eigen::Vector2d d = p.head<2>().cast<double>() - end;
         const double ahead = d.dot(t);
         if (ahead <= best || ahead > prm.step_mm) continue;
@@ -35,6 +39,10 @@ std::size_t continue_over_sparse(std::span<const cloud::Point> slab, std::span<c
         next = p.head<2>().cast<double>();
       }
     if (best <= kMinStepMm) break;
+    const double cover2 = prm.cover_mm * prm.cover_mm;
+    bool taken = false;
+    for (const Eigen::Vector2d& c : covered) taken = taken || (c - next).squaredNorm() <= cover2;
+    if (taken) break;
     // the direction follows the strip, smoothed so one noisy point does not turn it
     t = (t + (next - end).normalized()).normalized();
     total += (next - end).norm();

@@ -23,18 +23,23 @@
 namespace ovicut::plan {
 
 struct SparseEndParams {
-  double step_mm = 12.0;  // farthest step between two points of the strip (3 node cells)
-  double max_mm = 80.0;   // longest continuation of one end
+  double z0 = 0;               // the cut plane
+  double near_plane_mm = 1.5;  // only points this near it are followed (half the slab)
+  double step_mm = 12.0;       // farthest step between two points of the strip (3 node cells)
+  double max_mm = 80.0;        // longest continuation of one end
+  double cover_mm = 6.0;       // a point this near another piece's path is that piece's (1.5 node cells)
 };
 
 inline constexpr std::size_t kMaxSparseSteps = 24;
 
 // Continues the path `rs` (2-D, in the plane) at its front (at_front) or
 // back through `slab` and `sparse` (the slab's removed voxels; nothing is
-// done without them). The points added are inserted at that end, so rs must
-// have the capacity (at most kMaxSparseSteps more). Returns the number of
-// points added.
+// done without them); it stops before a point within cover_mm of `covered`
+// (surface another piece of the path follows). The points added are
+// inserted at that end, so rs must have the capacity (at most
+// kMaxSparseSteps more). Returns the number of points added.
 std::size_t continue_over_sparse(std::span<const cloud::Point> slab, std::span<const cloud::Point> sparse,
-                                 std::vector<Eigen::Vector2d>& rs, bool at_front, const SparseEndParams& prm);
+                                 std::span<const Eigen::Vector2d> covered, std::vector<Eigen::Vector2d>& rs,
+                                 bool at_front, const SparseEndParams& prm);
 
 }  // namespace ovicut::plan

@@ -35,11 +35,18 @@ struct AccuracySample {
 };
 
 // Largest distance from any of `surface` to the polyline of `cut` (segments
-// only between waypoints of the same part).
+// only between waypoints of the same part). Surface is a patch: a point with
+// fewer than kPatchPoints of the render within kPatchMm (a single grazing
+// ray) is not counted.
+inline constexpr std::size_t kPatchPoints = 3;
+inline constexpr double kPatchMm = 5.0;
 inline double coverage_gap(const std::vector<Vec3>& surface, const plan::Cut& cut) {
   double worst = 0;
   const auto& w = cut.waypoints;
   for (const Vec3& q : surface) {
+    std::size_t around = 0;
+    for (const Vec3& o : surface) around += (o - q).squaredNorm() <= kPatchMm * kPatchMm ? 1 : 0;
+    if (around < kPatchPoints) continue;
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < w.size(); ++i) {
       best = std::min(best, (q - w[i].p).norm());
