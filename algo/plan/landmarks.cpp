@@ -17,45 +17,34 @@ PlanError unsupported(const char* what, const LandmarkSupport& s, const char* wh
 
 }  // namespace
 
-Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
-                                              const PlanParams& prm) {
+Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const PlanParams& prm) {
   EndFinder tips;
   tips.reserve(EndFinder::kMaxCandidates);
-  return find_landmarks(cloud, area, prm, TipCloud{cloud, {}}, tips);
+  CentreLine centre;
+  centre.reserve(cloud.size());
+  return find_landmarks(cloud, prm, TipCloud{cloud, {}}, tips, centre);
 }
 
-Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
-                                              const PlanParams& prm, const TipCloud& tip_cloud, EndFinder& tips) {
+Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const PlanParams& prm,
+                                              const TipCloud& tip_cloud, EndFinder& tips, CentreLine& centre) {
   if (cloud.size() < 100)
     return unexpected(make_error(PlanErrorCode::EmptyCloud, "empty cloud: %zu points after filtering", cloud.size()));
   Landmarks lm;
-  float zmin = std::numeric_limits<float>::max(), zmax = -zmin;
-  for (const auto& p : cloud) {
-    zmin = std::min(zmin, p.z());
-    zmax = std::max(zmax, p.z());
-  }
-  lm.z_min = zmin;
-  lm.z_max = zmax;
-  const double h = zmax - zmin;
-  const double m0 = zmin + h / 3, m1 = zmin + 2 * h / 3;
+  const MiddleThird mt = middle_third(cloud);
+  lm.z_min = mt.z_min;
+  lm.z_max = mt.z_max;
+  const double zmax = mt.z_max, m0 = mt.lo, m1 = mt.hi;
   // Centre line: the area-weighted centroid of the surface in the middle
-  // third (each voxel weighted by the area it stands for, area_weights.hpp).
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  double wsum = 0, r2sum = 0;
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < cloud.size(); ++i)
-    if (const cloud::Point& p = cloud[i]; p.z() >= m0 && p.z() <= m1) {
-      const double w = area.weight_at(i);
-      const Eigen::Vector2d q = p.head<2>().cast<double>();
-      sum += w * q;
-      r2sum += w * q.squaredNorm();
-      wsum += w;
-      ++n;
-    }
-  if (n == 0) return unexpected(make_error(PlanErrorCode::EmptyCloud, "no points in the middle third of the height"));
-  const Eigen::Vector2d c = sum / wsum;
+  // third (centre_line.hpp), on the voxels before the density filter: the
+  // filter removes real surface where the scans see it only at grazing
+  // angles (a third of a flank's voxels, two thirds with half the points;
+  // docs/planning.md); its verdict is used per angle bin.
+  CentreEstimate ce;
+  if (!centre.estimate(tip_cloud.voxels, tip_cloud.kept, m0, m1, ce))
+    return unexpected(make_error(PlanErrorCode::EmptyCloud, "no surface contour in the middle third of the height"));
+  const Eigen::Vector2d c = ce.centre;
   lm.centre = c;
-  lm.support[0] = LandmarkSupport{n, std::sqrt(std::max(0.0, r2sum / wsum - c.squaredNorm()))};
+  lm.support[0] = LandmarkSupport{ce.points, ce.spread_mm};
   double body_reach = 0;
   for (const auto& p : cloud)
     if (p.z() >= m0 && p.z() <= m1) body_reach = std::max(body_reach, (p.head<2>().cast<double>() - c).norm());

@@ -1,8 +1,8 @@
 #pragma once
 // The landmarks of cutting-scheme.md on the merged, outlier-filtered cloud:
 // - centre line: vertical line through the area-weighted centroid (x, y) of
-//   the surface in the middle third of the cloud's height (each voxel
-//   centroid weighted by the area it stands for: area_weights.hpp);
+//   the surface in the middle third of the cloud's height (centre_line.hpp:
+//   each horizontal slice's contour weighted by its length);
 // - z_neck: height of the lowest point within centre_radius_mm (horizontal)
 //   of the centre line;
 // - foreleg tips: in the lower half between z_neck and z_hindleg, on each side
@@ -23,8 +23,8 @@
 #include <span>
 
 #include "algo/base/expected.hpp"
-#include "algo/cloud/area_weights.hpp"
 #include "algo/cloud/point_cloud.hpp"
+#include "algo/plan/centre_line.hpp"
 #include "algo/plan/end_finder.hpp"
 #include "algo/plan/plan_params.hpp"
 #include "algo/plan/plan_types.hpp"
@@ -32,12 +32,11 @@
 namespace ovicut::plan {
 
 // tip_cloud: the voxels before the filter and its verdict (end_finder.hpp);
-// tips: the finder's reserved memory.
-Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
-                                              const PlanParams& prm, const TipCloud& tip_cloud, EndFinder& tips);
-// The same with the tips on the filtered cloud alone (nothing to put back).
-Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const cloud::AreaWeights& area,
-                                              const PlanParams& prm);
+// tips, centre: the finders' reserved memory (centre: for tip_cloud.voxels).
+Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const PlanParams& prm,
+                                              const TipCloud& tip_cloud, EndFinder& tips, CentreLine& centre);
+// The same on the filtered cloud alone (nothing to put back).
+Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const PlanParams& prm);
 
 // The heights of cuts 1, 3, 4, 5, 6, 7 (in that order) from the landmarks.
 std::array<double, 6> cut_heights(const Landmarks& lm, const PlanParams& prm);

@@ -12,14 +12,6 @@ namespace ovicut::plan {
 namespace {
 constexpr std::size_t kMaxSlabPoints = 200000;
 constexpr std::size_t kMaxNodes = 4096;
-// Area cells of 4 voxels (8 mm): a plane fitted there to a 2 mm-sampled
-// surface rests on ~16 centroids, and a body of 50 mm radius or more
-// bends less than 0.2 mm across it. A surface puts at least ~4 voxels in
-// each cell it crosses, so a quarter of the voxel capacity would hold every
-// cell; only the middle third of the height (with margins) is built, so an
-// eighth holds it in each of the offset grids.
-constexpr double kAreaCellVoxels = 4.0;
-constexpr std::size_t kVoxelsPerAreaCell = 8;
 constexpr std::size_t kCut2TangentHalfWindow = 5;
 constexpr double kViaMarginMm = 10.0;
 constexpr std::array<int, 6> kHorizontalIds{1, 3, 4, 5, 6, 7};
@@ -29,8 +21,7 @@ Planner::Planner(const PlanParams& prm) : prm_(prm) {
   voxels_.reserve(prm.max_voxels);
   filtered_.reserve(prm.max_voxels);
   filter_.reserve(prm.max_voxels, static_cast<float>(2 * prm.voxel_mm));
-  area_.reserve(prm.max_voxels / kVoxelsPerAreaCell, static_cast<float>(prm.voxel_mm),
-                static_cast<float>(kAreaCellVoxels * prm.voxel_mm), prm.max_voxels);
+  centre_.reserve(prm.max_voxels);
   tips_.reserve(EndFinder::kMaxCandidates);
   const std::size_t slab_cap = std::min(kMaxSlabPoints, prm.max_voxels);
   for (auto& s : slabs_) s.reserve(slab_cap);
@@ -145,15 +136,7 @@ Expected<const Plan*, PlanError> Planner::plan(std::size_t points_in) {
     c.branch = -1;
   }
   const auto pts = filtered_.points();
-  // The area weights serve the centre line: the middle third of the height,
-  // with a cell's margin so that no cell is cut by the range.
-  {
-    float zlo = 1e30f, zhi = -1e30f;
-    for (const auto& p : pts) zlo = std::min(zlo, p.z()), zhi = std::max(zhi, p.z());
-    const float third = (zhi - zlo) / 3, margin = static_cast<float>(2 * kAreaCellVoxels * prm_.voxel_mm);
-    area_.build(pts, zlo + third - margin, zhi - third + margin);
-  }
-  auto lm = find_landmarks(pts, area_, prm_, TipCloud{voxels_.points(), filter_.kept()}, tips_);
+  auto lm = find_landmarks(pts, prm_, TipCloud{voxels_.points(), filter_.kept()}, tips_, centre_);
   if (!lm) return unexpected(lm.error());
   plan_.landmarks = *lm;
   Landmarks& L = plan_.landmarks;

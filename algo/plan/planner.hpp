@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "algo/base/expected.hpp"
-#include "algo/cloud/area_weights.hpp"
+#include "algo/plan/centre_line.hpp"
 #include "algo/cloud/density_filter.hpp"
 #include "algo/cloud/point_cloud.hpp"
 #include "algo/cloud/voxel_grid.hpp"
@@ -44,8 +44,6 @@ class Planner {
   [[nodiscard]] std::span<const cloud::Point> voxels() const { return voxels_.points(); }
   [[nodiscard]] const Plan& last() const { return plan_; }
   [[nodiscard]] const PlanParams& params() const { return prm_; }
-  // The area weights of the filtered points (valid after plan()).
-  [[nodiscard]] const cloud::AreaWeights& area_weights() const { return area_; }
 
  private:
   Expected<void, PlanError> horizontal_cut(int id, double z, std::span<const cloud::Point> slab,
@@ -56,7 +54,7 @@ class Planner {
   PlanParams prm_;
   cloud::PointCloud voxels_, filtered_;
   cloud::DensityFilter filter_;
-  cloud::AreaWeights area_;
+  CentreLine centre_;
   EndFinder tips_;
   std::array<cloud::PointCloud, 6> slabs_;
   ContourTracer tracer_;

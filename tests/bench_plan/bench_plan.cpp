@@ -248,12 +248,8 @@ int main(int argc, char** argv) {
   const Stat st_filter = timed(reps, [&] { filter.filter(centroids.points(), prm.outlier_k, kept); });
   const Stat st_prepare = timed(reps, [&] { planner->prepare(merger.grid()); });
   plan::Landmarks lm{};
-  cloud::AreaWeights area;
-  area.reserve(prm.max_voxels / 4, static_cast<float>(prm.voxel_mm), static_cast<float>(4 * prm.voxel_mm),
-               prm.max_voxels);
   const Stat st_landmarks = timed(reps, [&] {
-    area.build(planner->filtered());
-    auto r = plan::find_landmarks(planner->filtered(), area, prm);
+    auto r = plan::find_landmarks(planner->filtered(), prm);
     if (r) lm = *r;
   });
   bool plan_ok = false;

@@ -88,12 +88,19 @@ inline AccuracySample plan_and_measure(const config::CellConfig& cfg, const sim:
   return s;
 }
 
+// The truth's render spacing. At 1.25 mm the truth's 3 mm area cells go
+// empty where the scans see a flank at grazing angles (the render's points
+// lie farther apart than a cell there), so that surface loses area and the
+// truth's centre line moves by up to 2 mm; from 0.6 mm on it moves by 0.4 mm
+// at most (docs/planning.md, "Accuracy against the spec's truth").
+inline constexpr double kTruthSpacingMm = 0.6;
+
 inline AccuracySample measure(int family, std::uint64_t seed, double noise_mm) {
   AccuracySample s;
   config::CellConfig cfg = sim_config();
   cfg.sim.scanner_noise_mm = noise_mm;
   const sim::CarcassModel carcass = carcass_of(family, seed);
-  auto truth = sim::visible_truth(cfg, carcass);
+  auto truth = sim::visible_truth(cfg, carcass, kTruthSpacingMm);
   sim::ScanSet set;
   if (!truth) {
     s.refused = true;

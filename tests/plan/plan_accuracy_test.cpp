@@ -77,6 +77,7 @@ TEST_P(PlanAccuracy, WithinTheSpecOrRefusedWithAReason) {
       continue;
     }
     for (std::size_t k = 0; k < 3; ++k) EXPECT_LE(s.landmark[k], kLandmarkMm) << "landmark " << k;
+    EXPECT_LE(s.landmark[3], kLandmarkMm) << "centre line";
     for (std::size_t k = 0; k < 6; ++k) EXPECT_LE(s.plane[k], kPlaneMm) << "plane " << k;
     for (std::size_t k = 0; k < 7; ++k) EXPECT_LE(s.surf[k], kPathMm) << "cut " << k + 1;
   }

@@ -15,23 +15,23 @@
 namespace ovicut {
 namespace {
 
-// The goal (docs/planning.md) is 0.5 mm for every relation. Reversed scan order,
-// strays and holes meet it. Moving the cloud (translate and yaw) and dropping
-// half the points meet it for the landmark heights and cut planes (measured,
-// docs/planning.md: at most 0.19 and 0.33 mm), not yet for the centre line
-// (moved: up to 0.73 mm, the area cells averaged over four grid offsets; half
-// the points: 1.32 mm), a horizontal path's end (up to 5.2 mm: the end cell)
-// or cut 2, which follows the nearest surface points of a straight line
-// (tens of mm). Those relations assert the measured bounds below for the
-// centre line and the paths.
+// The goal (docs/planning.md) is 0.5 mm for every relation. Reversed scan
+// order, strays and holes meet it; moving the cloud (translate and yaw) and
+// dropping half the points meet it for the centre line (measured: at most
+// 0.42 and 0.40 mm), the heights and the planes. Not met: a horizontal
+// path's end (up to 5.2 mm: the end cell), cut 2, which follows the nearest
+// surface points of a straight line (tens of mm), and on family 2 half the
+// points move z_foreleg and z_hindleg by 1.05 and 0.98 mm (the foreleg tips
+// and the top end: end_finder.hpp). Those assert the measured bounds below.
 constexpr double kTolMm = 0.5;
 struct Bounds {
   double height = kTolMm, centre = kTolMm, path = 1.0;
   bool cut2 = true;  // compare cut 2's waypoints too
 };
 constexpr Bounds kGoal{};
-constexpr Bounds kMoved{kTolMm, 1.0, 6.0, false};
-constexpr Bounds kHalf{kTolMm, 1.5, 5.0, false};
+constexpr Bounds kMoved{kTolMm, kTolMm, 6.0, false};
+constexpr Bounds kHalf{kTolMm, kTolMm, 5.0, false};
+constexpr Bounds kHalfFamily2{1.1, kTolMm, 5.0, false};
 
 struct Fixture {
   config::CellConfig cfg = test::sim_config();
@@ -137,17 +137,16 @@ TEST_P(Metamorphic, MovingTheCloudMovesThePlan) {
   }
 }
 
-// Family 1 only: on family 2 half the points move the centre line by ~6 mm,
-// z_foreleg by 1.3 mm and z_hindleg by 1.1 mm (docs/planning.md): with half
-// the points a fifth of the voxels are empty and the density filter drops
-// the sparsely seen surface, an open defect.
-TEST(MetamorphicFamily1, HalfThePointsChangeNothing) {
-  Fixture f(1, 78);
+// Half the points leave a fifth of the voxels empty and the density filter
+// drops two thirds of a sparsely seen flank's voxels; the centre line
+// measures the contours on the voxels before the filter (centre_line.hpp).
+TEST_P(Metamorphic, HalfThePointsChangeNothing) {
+  Fixture f(GetParam(), 78);
   const plan::Plan a = f.run_all();
   std::mt19937_64 rng(5);
   const plan::Plan b =
       f.run(Pose{}, [&](std::size_t, std::size_t, const Vec3&) { return (rng() & 1u) != 0; }, false, {});
-  expect_same(a, b, Pose{}, kHalf);
+  expect_same(a, b, Pose{}, GetParam() == 1 ? kHalf : kHalfFamily2);
 }
 
 TEST_P(Metamorphic, ReversedScanOrderChangesNothing) {
