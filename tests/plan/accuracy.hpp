@@ -43,10 +43,20 @@ inline constexpr double kPatchMm = 5.0;
 inline double coverage_gap(const std::vector<Vec3>& surface, const plan::Cut& cut) {
   double worst = 0;
   const auto& w = cut.waypoints;
-  for (const Vec3& q : surface) {
-    std::size_t around = 0;
-    for (const Vec3& o : surface) around += (o - q).squaredNorm() <= kPatchMm * kPatchMm ? 1 : 0;
-    if (around < kPatchPoints) continue;
+  // neighbour counts through a sort by x (the render holds ~10^4 points per plane)
+  std::vector<std::size_t> by_x(surface.size());
+  for (std::size_t i = 0; i < by_x.size(); ++i) by_x[i] = i;
+  std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) { return surface[a].x() < surface[b].x(); });
+  std::vector<std::size_t> around(surface.size(), 0);
+  for (std::size_t a = 0; a < by_x.size(); ++a)
+    for (std::size_t b = a; b < by_x.size() && surface[by_x[b]].x() - surface[by_x[a]].x() <= kPatchMm; ++b)
+      if ((surface[by_x[a]] - surface[by_x[b]]).squaredNorm() <= kPatchMm * kPatchMm) {
+        ++around[by_x[a]];
+        if (b != a) ++around[by_x[b]];
+      }
+  for (std::size_t qi = 0; qi < surface.size(); ++qi) {
+    const Vec3& q = surface[qi];
+    if (around[qi] < kPatchPoints) continue;
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < w.size(); ++i) {
       best = std::min(best, (q - w[i].p).norm());
@@ -124,12 +134,19 @@ inline AccuracySample plan_and_measure(const config::CellConfig& cfg, const sim:
   return s;
 }
 
+// The truth's render spacing. At 1.25 mm the truth's 3 mm area cells go
+// empty where the scans see a flank at grazing angles (the render's points
+// lie farther apart than a cell there), so that surface loses area and the
+// truth's centre line moves by up to 2 mm; from 0.6 mm on it moves by 0.4 mm
+// at most (docs/planning.md, "Accuracy against the spec's truth").
+inline constexpr double kTruthSpacingMm = 0.6;
+
 inline AccuracySample measure(int family, std::uint64_t seed, double noise_mm) {
   AccuracySample s;
   config::CellConfig cfg = sim_config();
   cfg.sim.scanner_noise_mm = noise_mm;
   const sim::CarcassModel carcass = carcass_of(family, seed);
-  auto truth = sim::visible_truth(cfg, carcass);
+  auto truth = sim::visible_truth(cfg, carcass, kTruthSpacingMm);
   sim::ScanSet set;
   if (!truth) {
     s.refused = true;
