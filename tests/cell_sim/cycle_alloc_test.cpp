@@ -49,6 +49,11 @@ TEST(CycleMemory, PeakAfterCarcassTwentyEqualsCarcassOne) {
   const auto cfg = config::load_embedded_sim();
   simulation::SimRunOptions o;
   o.carcasses = 20;
+  // Twenty carcasses that all plan: the planner refuses a foreleg tip whose
+  // band is not seen whole (docs/planning.md), which holds the cell (the
+  // PLAN_REJECTED tests' subject); carcass 6 of seed 1 is one. This test is
+  // about memory, so its carcasses come from seed 3, whose twenty all plan.
+  o.seed = 3;
   o.valve_terminal = simulation::SimValveTerminal::InProcess;
   o.progress = false;
   std::vector<long> peak_kb;  // after each carcass

@@ -111,7 +111,7 @@ def calibration_commands(cell):
     check(s == 200 and j["verdict"] == "ok" and "next Start" in j["text"], "Calibrate with the token: " + j["text"])
     s, j, _ = cell.command("CalibrationRollback", token=cell.token)
     check(s == 409 and "under way" in j["text"], "a rollback while a calibration is asked for: 409, " + j["text"])
-    journal = cell.journal()
+    journal = cell.journal_with(["Calibrate from hmi 127.0.0.1:", "CalibrationRollback from hmi 127.0.0.1:"])
     check("Calibrate from hmi 127.0.0.1:" in journal and "CalibrationRollback from hmi 127.0.0.1:" in journal,
           "both journaled with source hmi")
 

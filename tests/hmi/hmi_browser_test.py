@@ -117,7 +117,8 @@ def run(cell, d, shot):
     button("Calibrate").click()
     wait.until(lambda _: text("message").startswith("Calibrate:"))
     check("next Start runs the calibration" in text("message"), "Calibrate: " + text("message"))
-    journal = cell.journal()
+    journal = cell.journal_with(["CalibrationRollback from hmi 127.0.0.1:", "Calibrate from hmi 127.0.0.1:",
+                                 "rollback refused"])
     check("CalibrationRollback from hmi 127.0.0.1:" in journal and "Calibrate from hmi 127.0.0.1:" in journal,
           "both journaled with source hmi")
     check("rollback refused" in journal, "and the refused rollback with it")

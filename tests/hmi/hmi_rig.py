@@ -111,6 +111,16 @@ class Cell:
     def journal(self):
         return open(os.path.join(self.dir, "ovicut.journal")).read()
 
+    def journal_with(self, texts, timeout=5):
+        # The journal is written by the controller's own writer, a moment
+        # after the command's answer: wait for the records, bounded.
+        deadline = time.time() + timeout
+        while True:
+            j = self.journal()
+            if all(t in j for t in texts) or time.time() > deadline:
+                return j
+            time.sleep(0.05)
+
     def stop(self):
         if self.proc.poll() is None:
             self.proc.send_signal(signal.SIGINT)

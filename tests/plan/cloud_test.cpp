@@ -168,6 +168,17 @@ TEST(Contour, CoversSeparatePartsLowYFirst) {
   for (std::size_t i = switch_at; i < out.size(); ++i) EXPECT_GT(out[i].p.y(), 0) << i;
 }
 
+std::vector<plan::ContourPoint> trace_at_1000(const std::vector<Point>& pts, int& parts) {
+  plan::ContourTracer t;
+  t.reserve(pts.size(), 4096, 400);
+  std::vector<plan::ContourPoint> out;
+  out.reserve(400);
+  plan::ContourParams prm;
+  prm.z0 = 1000;
+  EXPECT_EQ(t.trace(pts, prm, out, parts), plan::ContourStatus::Ok);
+  return out;
+}
+
 // A short part of the slab (a 12 mm patch 40 mm off the flank, apart by more
 // than part_gap_mm) is surface the plane crosses: kept as its own part, not
 // dropped (the cut is never shortened silently).
@@ -176,14 +187,8 @@ TEST(Contour, KeepsAShortSeparatePart) {
   for (int i = 0; i <= 12; ++i)
     for (int dz = -1; dz <= 1; ++dz)
       pts.emplace_back(1590.0f, static_cast<float>(i - 6), static_cast<float>(1000 + dz));
-  plan::ContourTracer t;
-  t.reserve(pts.size(), 4096, 400);
-  std::vector<plan::ContourPoint> out;
-  out.reserve(400);
-  plan::ContourParams prm;
-  prm.z0 = 1000;
   int parts = 0;
-  ASSERT_EQ(t.trace(pts, prm, out, parts), plan::ContourStatus::Ok);
+  const auto out = trace_at_1000(pts, parts);
   EXPECT_EQ(parts, 2);
   int on_patch = 0;
   for (const auto& c : out)
@@ -199,14 +204,8 @@ TEST(Contour, KeepsAShortSeparatePart) {
 TEST(Contour, KeepsASingleCellPartAsOneWaypoint) {
   auto pts = arc(1400, 0, 150, -1.0, 1.0, 1000);
   for (int dz = -1; dz <= 1; ++dz) pts.emplace_back(1590.5f, 0.5f, static_cast<float>(1000 + dz));
-  plan::ContourTracer t;
-  t.reserve(pts.size(), 4096, 400);
-  std::vector<plan::ContourPoint> out;
-  out.reserve(400);
-  plan::ContourParams prm;
-  prm.z0 = 1000;
   int parts = 0;
-  ASSERT_EQ(t.trace(pts, prm, out, parts), plan::ContourStatus::Ok);
+  const auto out = trace_at_1000(pts, parts);
   EXPECT_EQ(parts, 2);
   int on_patch = 0;
   for (const auto& c : out)
