@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "algo/plan/cell_key.hpp"
+
 namespace ovicut::plan {
 namespace {
 constexpr double kTwoPi = 6.283185307179586;
@@ -172,11 +174,8 @@ bool CentreLine::estimate(std::span<const cloud::Point> pts, std::span<const std
     const cloud::Point& p = pts[i];
     if (p.z() < lo || p.z() > hi || keys_.size() == keys_.capacity()) continue;
     const auto s = std::min<std::uint64_t>(static_cast<std::uint64_t>((p.z() - lo) / t), slices - 1);
-    auto q = [&](float v) {
-      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv_cell)) + (1 << 20)) & 0x1FFFFF;
-    };
     const bool k = kept.empty() || (i < kept.size() && kept[i] != 0);
-    keys_.push_back({(s << 42) | (q(p.x()) << 21) | q(p.y()), p.x(), p.y(), k});
+    keys_.push_back({(s << 42) | cell_key_xy(p.x(), p.y(), inv_cell), p.x(), p.y(), k});
   }
   out.points = keys_.size();
   std::sort(keys_.begin(), keys_.end(), [](const Key& a, const Key& b) { return a.key < b.key; });

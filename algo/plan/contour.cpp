@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "algo/plan/cell_key.hpp"
 #include "algo/plan/resample.hpp"
 
 namespace ovicut::plan {
@@ -169,9 +170,7 @@ ContourStatus ContourTracer::trace(std::span<const cloud::Point> slab, const Con
   // 1. nodes: one per occupied node_mm cell.
   const double inv = 1.0 / prm.node_mm;
   for (std::size_t i = 0; i < slab.size() && keys_.size() < keys_.capacity(); ++i) {
-    const auto cx = static_cast<std::int64_t>(std::floor(slab[i].x() * inv)) + (1 << 20);
-    const auto cy = static_cast<std::int64_t>(std::floor(slab[i].y() * inv)) + (1 << 20);
-    keys_.push_back({(cx << 22) | cy, static_cast<std::uint32_t>(i)});
+    keys_.push_back({cell_key_xy(slab[i].x(), slab[i].y(), inv), static_cast<std::uint32_t>(i)});
   }
   std::sort(keys_.begin(), keys_.end(), [](const Key& a, const Key& b) { return a.key < b.key; });
   if (!slab.empty()) origin_ = slab[0].cast<double>();

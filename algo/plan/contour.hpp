@@ -105,7 +105,7 @@ class ContourTracer {
                          double node_mm);
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   struct Key {
-    std::int64_t key;
+    std::uint64_t key;  // cell_key.hpp
     std::uint32_t idx;
   };
   void dijkstra(std::size_t src, const std::vector<std::uint32_t>& members, double gap2);

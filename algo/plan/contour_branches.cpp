@@ -10,7 +10,7 @@ namespace ovicut::plan {
 namespace {
 constexpr int kMaxBranches = 8;           // per part
 constexpr double kCoverCells = 1.5;       // a node this near the chain is on it
-constexpr double kMinBranchCells = 3.0;   // a shorter spur is the contour's own roughness
+constexpr double kMinBranchCells = 3.0;   // a branch whose tip is nearer the chain is roughness, not a wall
 constexpr double kBranchLinkCells = 3.0;  // links within a branch: the chain's split length
 }  // namespace
 

@@ -8,7 +8,7 @@
 #include "algo/cloud/density_filter.hpp"
 #include "algo/cloud/merge.hpp"
 #include "algo/cloud/voxel_grid.hpp"
-#include "algo/plan/contour.hpp"
+#include "tests/plan/contour_fixture.hpp"
 #include "algo/plan/resample.hpp"
 
 namespace ovicut {
@@ -121,14 +121,7 @@ std::vector<Point> arc(double cx, double cy, double r, double th0, double th1, d
 // the curve from the low-y end to the high-y end, spaced by arc length.
 TEST(Contour, FollowsACurlingFlankFromLowYToHighY) {
   const auto pts = arc(1400, 0, 150, -2.2, 2.2, 1000);  // beyond +-90 deg: curls toward -x
-  plan::ContourTracer t;
-  t.reserve(pts.size(), 4096, 400);
-  std::vector<plan::ContourPoint> out;
-  out.reserve(400);
-  plan::ContourParams prm;
-  prm.z0 = 1000;
-  int parts = 0;
-  ASSERT_EQ(t.trace(pts, prm, out, parts), plan::ContourStatus::Ok);
+  const auto [out, parts] = test::trace_slab(pts, 1000);
   EXPECT_EQ(parts, 1);
   ASSERT_GT(out.size(), 60u);
   EXPECT_LT(out.front().p.y(), out.back().p.y());
@@ -151,14 +144,7 @@ TEST(Contour, CoversSeparatePartsLowYFirst) {
   auto pts = arc(1400, 120, 50, -1.8, 1.8, 1500);
   const auto left = arc(1400, -120, 50, -1.8, 1.8, 1500);
   pts.insert(pts.end(), left.begin(), left.end());
-  plan::ContourTracer t;
-  t.reserve(pts.size(), 4096, 400);
-  std::vector<plan::ContourPoint> out;
-  out.reserve(400);
-  plan::ContourParams prm;
-  prm.z0 = 1500;
-  int parts = 0;
-  ASSERT_EQ(t.trace(pts, prm, out, parts), plan::ContourStatus::Ok);
+  const auto [out, parts] = test::trace_slab(pts, 1500);
   EXPECT_EQ(parts, 2);
   std::size_t switch_at = 0;
   for (std::size_t i = 1; i < out.size(); ++i)
@@ -166,17 +152,6 @@ TEST(Contour, CoversSeparatePartsLowYFirst) {
   ASSERT_GT(switch_at, 0u);
   for (std::size_t i = 0; i < switch_at; ++i) EXPECT_LT(out[i].p.y(), 0) << i;
   for (std::size_t i = switch_at; i < out.size(); ++i) EXPECT_GT(out[i].p.y(), 0) << i;
-}
-
-std::vector<plan::ContourPoint> trace_at_1000(const std::vector<Point>& pts, int& parts) {
-  plan::ContourTracer t;
-  t.reserve(pts.size(), 4096, 400);
-  std::vector<plan::ContourPoint> out;
-  out.reserve(400);
-  plan::ContourParams prm;
-  prm.z0 = 1000;
-  EXPECT_EQ(t.trace(pts, prm, out, parts), plan::ContourStatus::Ok);
-  return out;
 }
 
 // A short part of the slab (a 12 mm patch 40 mm off the flank, apart by more
@@ -187,8 +162,7 @@ TEST(Contour, KeepsAShortSeparatePart) {
   for (int i = 0; i <= 12; ++i)
     for (int dz = -1; dz <= 1; ++dz)
       pts.emplace_back(1590.0f, static_cast<float>(i - 6), static_cast<float>(1000 + dz));
-  int parts = 0;
-  const auto out = trace_at_1000(pts, parts);
+  const auto [out, parts] = test::trace_slab(pts, 1000);
   EXPECT_EQ(parts, 2);
   int on_patch = 0;
   for (const auto& c : out)
@@ -204,8 +178,7 @@ TEST(Contour, KeepsAShortSeparatePart) {
 TEST(Contour, KeepsASingleCellPartAsOneWaypoint) {
   auto pts = arc(1400, 0, 150, -1.0, 1.0, 1000);
   for (int dz = -1; dz <= 1; ++dz) pts.emplace_back(1590.5f, 0.5f, static_cast<float>(1000 + dz));
-  int parts = 0;
-  const auto out = trace_at_1000(pts, parts);
+  const auto [out, parts] = test::trace_slab(pts, 1000);
   EXPECT_EQ(parts, 2);
   int on_patch = 0;
   for (const auto& c : out)

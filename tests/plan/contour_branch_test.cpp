@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "algo/plan/contour.hpp"
+#include "tests/plan/contour_fixture.hpp"
 
 namespace ovicut {
 namespace {
@@ -20,25 +20,13 @@ void add_back(std::vector<Point>& pts) {
     for (int dz = -1; dz <= 1; ++dz) pts.emplace_back(1500.0f, static_cast<float>(y), static_cast<float>(kZ0 + dz));
 }
 
-std::vector<plan::ContourPoint> trace(const std::vector<Point>& pts, int& parts) {
-  plan::ContourTracer t;
-  t.reserve(pts.size(), 4096, 400);
-  std::vector<plan::ContourPoint> out;
-  out.reserve(400);
-  plan::ContourParams prm;
-  prm.z0 = kZ0;
-  EXPECT_EQ(t.trace(pts, prm, out, parts), plan::ContourStatus::Ok);
-  return out;
-}
-
 TEST(ContourBranch, AGroovesVisibleWallIsFollowedNotBridged) {
   std::vector<Point> pts;
   add_back(pts);
   // one wall of a groove at y = 20, from the back 60 mm inward (its other wall not seen)
   for (int x = 1440; x < 1500; ++x)
     for (int dz = -1; dz <= 1; ++dz) pts.emplace_back(static_cast<float>(x), 20.0f, static_cast<float>(kZ0 + dz));
-  int parts = 0;
-  const auto out = trace(pts, parts);
+  const auto [out, parts] = test::trace_slab(pts, kZ0);
   ASSERT_FALSE(out.empty());
   double deepest = 1e9;
   for (const auto& c : out) {
@@ -58,8 +46,7 @@ TEST(ContourBranch, AShelfThatDoesNotMeetThePlaneIsNotFollowed) {
   // a horizontal shelf 2.5 mm above the plane (inside the 3 mm slab), 60 mm deep
   for (int x = 1440; x < 1500; ++x)
     for (int y = 15; y <= 25; ++y) pts.emplace_back(static_cast<float>(x), static_cast<float>(y), kZ0 + 2.5f);
-  int parts = 0;
-  const auto out = trace(pts, parts);
+  const auto [out, parts] = test::trace_slab(pts, kZ0);
   ASSERT_FALSE(out.empty());
   for (const auto& c : out) EXPECT_GT(c.p.x(), 1490.0) << c.p.transpose();
   EXPECT_EQ(parts, 1);

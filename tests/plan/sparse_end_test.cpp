@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "algo/plan/contour.hpp"
+#include "tests/plan/contour_fixture.hpp"
 
 namespace ovicut {
 namespace {
@@ -28,20 +28,10 @@ std::vector<Point> arc(double r, double th0, double th1, double z, double step) 
 
 double angle_of(const plan::ContourPoint& c) { return std::atan2(c.p.y(), c.p.x() - 1400); }
 
-struct Traced {
-  std::vector<plan::ContourPoint> out;
-  int parts = 0;
-};
+using test::Traced;
 
 Traced trace(const std::vector<Point>& slab, const std::vector<Point>& sparse) {
-  plan::ContourTracer t;
-  t.reserve(slab.size(), 4096, 400);
-  Traced r;
-  r.out.reserve(400);
-  plan::ContourParams prm;
-  prm.z0 = 1000;
-  EXPECT_EQ(t.trace(slab, prm, r.out, r.parts, sparse), plan::ContourStatus::Ok);
-  return r;
+  return test::trace_slab(slab, 1000, sparse);
 }
 
 TEST(SparseEnd, AFlankSeenSparselyIsFollowedToItsVisibleEdge) {
