@@ -73,6 +73,13 @@ std::string plan_json_text(const plan::Plan& plan, double plan_time_ms) {
     s += kSupport[k];
     s += "\": {\"points\": " + std::to_string(L.support[k].points) + ", ";
     num(s, "spread_mm", L.support[k].spread_mm, "%.2f");
+    if (k == 2 || k == 3) {  // a tip: how whole its band is seen (band_support.hpp)
+      const plan::TipBandSupport& band = L.tip_band[k - 2];
+      s += ", ";
+      num(s, "band_shift_mm", band.centroid_shift_z_mm, "%.2f");
+      s += ", ";
+      num(s, "end_radius_mm", band.end_radius_mm, "%.2f");
+    }
     s += "}";
   }
   s += "}},\n  \"order\": [";

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -97,6 +98,15 @@ TEST_F(PlanCli, ScansToPlanPictureAndRapid) {
   const auto& lm = j.at("landmarks");
   EXPECT_LT(lm.at("z_neck").get<double>(), lm.at("z_foreleg").get<double>());
   EXPECT_LT(lm.at("z_foreleg").get<double>(), lm.at("z_hindleg").get<double>());
+  // each tip says how whole its band is seen: a round end of the model's
+  // 20-25 mm, its band centred on it within the refusal threshold
+  for (const char* tip : {"foreleg_tip_low_y", "foreleg_tip_high_y"}) {
+    const auto& t = lm.at("support").at(tip);
+    EXPECT_GT(t.at("points").get<int>(), 0) << tip;
+    EXPECT_NEAR(t.at("end_radius_mm").get<double>(), 22.5, 4.0) << tip;
+    EXPECT_LE(std::abs(t.at("band_shift_mm").get<double>()), 2.0) << tip;
+  }
+  EXPECT_FALSE(lm.at("support").at("z_neck").contains("band_shift_mm"));
   ASSERT_EQ(j.at("cuts").size(), 7u);
   for (std::size_t i = 0; i < 7; ++i) {
     const auto& c = j.at("cuts")[i];
