@@ -150,12 +150,18 @@ void CentreLine::measure_slice(std::size_t s_index) {
       }
       if (!closed) {
         // the ends: a bin's mean lies inside the curve's end by the arc from
-        // the bin's inner edge to it (the curve covers twice that of the bin)
+        // the bin's inner edge to it (the curve covers twice that of the
+        // bin); where the samples there lie farther apart than a bin (a flank
+        // seen at grazing incidence), the curve goes on past its last sample
+        // by half their spacing on average, the end link's half
         const int k0 = seq_[(start + i) % m], k1 = seq_[(start + j) % m];
         const Bin& b0 = bin(s_index, k0);
         const Bin& b1 = bin(s_index, k1);
-        add(xy(s_index, b0), b0.r * ((k0 + 1) * dtheta - b0.theta));
-        add(xy(s_index, b1), b1.r * (b1.theta - k1 * dtheta));
+        const double e0 =
+            std::max(b0.r * ((k0 + 1) * dtheta - b0.theta), 0.5 * (at(start + i + 1) - at(start + i)).norm());
+        const double e1 = std::max(b1.r * (b1.theta - k1 * dtheta), 0.5 * (at(start + j) - at(start + j - 1)).norm());
+        add(xy(s_index, b0), e0);
+        add(xy(s_index, b1), e1);
       }
     }
     i = j + 1;

@@ -34,7 +34,12 @@
 //
 // A contour's two ends are bin means, inside the visible curve's ends by the
 // arc from the bin's inner edge to the mean (the curve covers twice that of
-// the bin): each end adds that arc.
+// the bin), or, where the samples near the end lie farther apart than a bin
+// (a flank seen at grazing incidence: the spacing grows as 1 / cos), by half
+// the end link (the curve's end falls anywhere between two samples): each
+// end adds the larger. Against the exact visible-area truth this took the
+// centre line's bias in x from +0.6..+1.0 mm to +0.3..+0.7 mm on
+// both shape families (docs/planning.md).
 //
 // Memory is reserved once (reserve); estimate() allocates nothing.
 #include <array>

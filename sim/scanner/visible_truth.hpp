@@ -4,11 +4,13 @@
 // holes, at a fine point spacing: the truth the planner is measured
 // against. It shares no code with the planner (algo/plan, algo/cloud):
 //   - every scan rendered noise-free at spacing_mm, merged in {O2};
-//   - area: the points are grouped in cells of cell_mm; a cell stands for
-//     cell_mm^2 / L1(n) of surface (the mean area of a plane of unit normal n
-//     inside a cube of that edge), with n the model's exact outward normal at
-//     the cell's centroid, shared equally by the cell's points; so each patch
-//     counts once by its area however many scans saw it;
+//   - area: each rendered point stands for its pixel's footprint on the
+//     surface (distance^2 x the pixel's solid angle / cos(incidence), the
+//     exact normal), divided by the number of scans that see that spot (each
+//     tested as the scanner renders: field of view, range, incidence, first
+//     hit of the ray); so each patch of what the scans see counts once by
+//     its area however many scans saw it, without cells (a cell grid counts
+//     its boundary cells whole and moved the centre line by 0.4 mm);
 //   - centre line: the area-weighted centroid (x, y) of the points in the
 //     middle third of the height (between the lowest and the highest point);
 //   - z_neck: the lowest point within cutting.centre_radius_mm of it;
@@ -46,6 +48,6 @@ inline constexpr double kTruthTipBandMm = 5.0;
 inline constexpr double kTruthSlabMm = 0.5;
 
 Expected<VisibleTruth, std::string> visible_truth(const config::CellConfig& cfg, const CarcassModel& carcass,
-                                                  double spacing_mm = 1.25, double cell_mm = 3.0);
+                                                  double spacing_mm = 1.25);
 
 }  // namespace ovicut::sim

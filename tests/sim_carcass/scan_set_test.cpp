@@ -136,6 +136,27 @@ TEST(ScanSet, TruthMatchesTheVisibleSurface) {
   }
 }
 
+// Each patch counts once however many scans see it: a second scan from the
+// same pose adds points, not area, so the area-weighted landmarks (centre
+// line, tips) do not move. Weighting each point by its footprint alone
+// would pull them toward what that pose sees.
+TEST(ScanSet, TruthCountsEachPatchOnceHoweverManyScansSeeIt) {
+  auto cfg = sim_test_config();
+  const auto m = CarcassModel::random(5);
+  auto once = visible_truth(cfg, m, 2.0);
+  ASSERT_TRUE(once) << once.error();
+  // poses that see the middle third and a foreleg tip, each taken twice
+  // (counted by footprint alone, they move the centre 0.24 mm, a tip 1.4 mm)
+  cfg.scan.poses.push_back(cfg.scan.poses[12]);
+  cfg.scan.poses.push_back(cfg.scan.poses[20]);
+  auto twice = visible_truth(cfg, m, 2.0);
+  ASSERT_TRUE(twice) << twice.error();
+  EXPECT_GT(twice->points, once->points);
+  EXPECT_LT((twice->truth.centre - once->truth.centre).head<2>().norm(), 0.02);
+  for (std::size_t i = 0; i < 2; ++i)
+    EXPECT_LT((twice->truth.foreleg_tip[i] - once->truth.foreleg_tip[i]).norm(), 0.02) << i;
+}
+
 TEST(ScanSet, DeterministicAndReusesItsMemory) {
   const auto cfg = sim_test_config();
   const auto m = CarcassModel::random(3);
