@@ -14,6 +14,7 @@
 #include "algo/base/pose.hpp"
 #include "algo/kinematics/opw_parameters.hpp"
 #include "algo/plan/cutting_params.hpp"
+#include "algo/plan/transit.hpp"
 
 namespace ovicut::config {
 
@@ -92,11 +93,14 @@ struct RobotModelConfig {
 };
 
 // Transits (cutter off, outside the carcass's grown box) run at this many
-// times the cut speed, blended with this zone: the RAPID program's vTransit
-// and z10 (app/planning/plan_rapid.cpp); the robot simulator runs the
-// transit paths (even path ids) the same way.
+// times the cut speed, their via-points blended with the via zone (the
+// planner keeps every via that far from the grown box, algo/plan/transit.hpp)
+// and the approach and retract with the end zone: the RAPID program's
+// vTransit, zVia and z10 (app/planning/plan_rapid.cpp); the robot simulator
+// runs the transit paths (even path ids) the same way.
 inline constexpr double kTransitSpeedFactor = 4.0;
-inline constexpr int kTransitZoneMm = 10;
+inline constexpr int kTransitViaZoneMm = plan::kTransitViaZoneMm;
+inline constexpr int kTransitZoneMm = plan::kTransitEndZoneMm;
 
 // ---- scanning -----------------------------------------------------------------
 

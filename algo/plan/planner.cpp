@@ -242,12 +242,18 @@ Expected<const Plan*, PlanError> Planner::plan(std::size_t points_in) {
   // Via-points point z_U at the box's axis; the via stands off the grown box
   // by the cutter's length as well, so a flange on the carcass side of the
   // TCP (a blade that reaches through, docs/tool-frame.md) stays outside too.
-  const double via_margin = kViaMarginMm + prm_.tool.t.norm();
+  // It is never smaller than the vias' blend zone, so a blend stays outside too.
+  const double via_margin = std::max(kViaMarginMm + prm_.tool.t.norm(), static_cast<double>(kTransitViaZoneMm));
   for (std::size_t k = 1; k < prm_.order.size(); ++k) {
     const Cut& prev = plan_.cuts[static_cast<std::size_t>(prm_.order[k - 1] - 1)];
     Cut& next = plan_.cuts[static_cast<std::size_t>(prm_.order[k] - 1)];
-    plan_transit(prev.retract.p, prev.waypoints.back().outward, next.approach.p, next.waypoints.front().outward, box,
-                 via_margin, next.via);
+    if (!plan_transit(prev.retract.p, prev.waypoints.back().outward, next.approach.p, next.waypoints.front().outward,
+                      box, via_margin, kTransitViaZoneMm, next.via)) {
+      PlanError e = make_error(PlanErrorCode::Degenerate, "cut %d: no transit from cut %d clear of the grown box",
+                               next.id, prev.id);
+      e.cut = next.id;
+      return unexpected(e);
+    }
   }
   // reachability in execution order, one branch per cut
   if (prm_.check_reach) {

@@ -70,7 +70,7 @@ std::string plan_rapid_text(const plan::Plan& plan, const RapidOptions& o) {
     fmt(s, "\n  PROC Cut%d()\n", c.id);
     if (!c.via.empty()) s += "    ConfL \\Off;\n";
     for (std::size_t i = 0; i < c.via.size(); ++i)
-      fmt(s, "    MoveL %s_via%zu, vTransit, z%d, tCutter \\WObj:=wCell;\n", pre.c_str(), i, config::kTransitZoneMm);
+      fmt(s, "    MoveL %s_via%zu, vTransit, z%d, tCutter \\WObj:=wCell;\n", pre.c_str(), i, config::kTransitViaZoneMm);
     fmt(s, "    MoveL %s_app, vTransit, z%d, tCutter \\WObj:=wCell;\n", pre.c_str(), config::kTransitZoneMm);
     s += "    ConfL \\On;\n";
     for (std::size_t i = 0; i < c.waypoints.size(); ++i) {

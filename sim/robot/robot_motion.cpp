@@ -20,12 +20,13 @@ Pose RobotSimulator::path_flange(std::size_t i) const {
 double RobotSimulator::speed_scale() const { return std::max(cfg_.speed_scale, 1e-6); }
 
 // A cut (odd id) at the cut speed and zone; a transit (even id), the cutter
-// off, as the RAPID program moves it (vTransit, z10: config/cell_config.hpp).
+// off, as the RAPID program moves it (vTransit, its inner points the
+// via-points at the via zone: config/cell_config.hpp).
 double RobotSimulator::path_speed() const {
   const double v = std::max(cfg_.model.speed_mm_s, 1e-3) * speed_scale();
   return path_id_ % 2 == 0 ? config::kTransitSpeedFactor * v : v;
 }
-int RobotSimulator::path_zone_mm() const { return path_id_ % 2 == 0 ? config::kTransitZoneMm : cfg_.model.zone_mm; }
+int RobotSimulator::path_zone_mm() const { return path_id_ % 2 == 0 ? config::kTransitViaZoneMm : cfg_.model.zone_mm; }
 
 bool RobotSimulator::start_joint_move(const Joints& target, Phase phase) {
   q_from_ = q_;

@@ -13,7 +13,8 @@
 // zone allows (zone_mm: a blend arc tangent to both segments, taken at
 // sqrt(accel * radius); zone 0 stops there); progress = waypoints passed.
 // Transits (even path ids, the cutter off) run as the RAPID program moves
-// them: kTransitSpeedFactor times the speed, zone kTransitZoneMm.
+// them: kTransitSpeedFactor times the speed, the via-points (the inner
+// points) at zone kTransitViaZoneMm.
 // speed_scale > 1 runs every profile that much faster. Park (the model's park joints) is the safe zone. At
 // standstill after every move and on RequestPose it reports the flange pose
 // (FK, plus optional Gaussian noise). It watches the controller's heartbeat:
