@@ -20,9 +20,10 @@
 // whole band, 4 a / (3 pi) ~ 6 mm with the band's lower half gone (the
 // centroid of a half disc; the cap's area is uniform in depth). Where the
 // end is not round the shift is not zero either, and rightly refused: the
-// check cannot vouch for such a tip. Known limit: a part of the band that
-// no scan pose sees (so not in the spec's cloud either) looks the same as
-// one a hole hid, and is refused too (docs/planning.md).
+// check cannot vouch for such a tip. A part of the band that no scan pose
+// sees (so not in the spec's truth either) looks the same as one a hole
+// hid; with the scan poses given, tip_visibility.hpp tells them apart
+// (without, both are refused; docs/planning.md).
 #include <span>
 
 #include "algo/cloud/point_cloud.hpp"

@@ -66,6 +66,12 @@ struct TipEstimate {
   Vec3 end_centre = Vec3::Zero();
   double end_radius = 0;
   double centroid_shift_z = 0;
+  // For a lopsided band with the scan poses given (tip_visibility.hpp): the
+  // band's missing area, of it what a scan pose sees, and how far that part
+  // would move the centroid in height.
+  bool hole_checked = false;
+  double missing_mm2 = 0, missing_seen_mm2 = 0, hole_shift_z = 0;
+  double beyond_seen_mm2 = 0;  // the round end beyond the largest distance, missing but seen by a pose
 };
 
 enum class TipStatus { Ok, TooManyCandidates, Empty };
@@ -95,6 +101,11 @@ class EndFinder {
   TipStatus extreme_z(const TipCloud& in, const Eigen::Vector2d& centre, double radius, double z_filtered, int dir,
                       double band_mm, Extreme& out);
   [[nodiscard]] std::size_t capacity() const { return cap_; }
+  // The last find's candidates and which of them count (kept or put back).
+  [[nodiscard]] std::span<const cloud::Point> candidates() const { return cand_; }
+  [[nodiscard]] std::span<const std::uint8_t> counted() const { return good_; }
+  // and each one's area in the band (0: not in it)
+  [[nodiscard]] std::span<const double> band_area() const { return area_; }
 
  private:
   void put_back_removed();

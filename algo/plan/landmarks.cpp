@@ -26,7 +26,8 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
 }
 
 Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const PlanParams& prm,
-                                              const TipCloud& tip_cloud, EndFinder& tips, CentreLine& centre) {
+                                              const TipCloud& tip_cloud, EndFinder& tips, CentreLine& centre,
+                                              TipVisibility* view) {
   if (cloud.size() < 100)
     return unexpected(make_error(PlanErrorCode::EmptyCloud, "empty cloud: %zu points after filtering", cloud.size()));
   Landmarks lm;
@@ -107,7 +108,9 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
                                    "foreleg tip on the %s side not supported: no surface patch at its end", kSide[s]));
     lm.foreleg_tip[s] = tip.tip;
     lm.support[2 + s] = LandmarkSupport{tip.points, tip.sd_z};
-    lm.tip_band[s] = TipBandSupport{tip.centroid_shift_z, tip.end_radius};
+    if (view) check_band_against_scans(*view, cloud, tips, c, prm, tip);
+    lm.tip_band[s] = TipBandSupport{tip.centroid_shift_z, tip.end_radius, tip.missing_seen_mm2, tip.hole_shift_z,
+                                    tip.beyond_seen_mm2};
   }
   lm.z_foreleg = 0.5 * (lm.foreleg_tip[0].z() + lm.foreleg_tip[1].z());
   // Support: enough points under each tip and at the neck's end (the
@@ -139,6 +142,19 @@ Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> clou
   return lm;
 }
 
+void check_band_against_scans(TipVisibility& view, std::span<const cloud::Point> cloud, const EndFinder& tips,
+                              const Eigen::Vector2d& centre, const PlanParams& prm, TipEstimate& tip) {
+  if (!view.has_scanners() || !tip.end_fitted || std::abs(tip.centroid_shift_z) <= prm.max_tip_centroid_shift_mm)
+    return;
+  const BandOnEnd band{centre, tip.d_max, prm.tip_band_mm, tip.tip, tip.end_centre, tip.end_radius};
+  const BandHole h = view.band_hole(cloud, tips.candidates(), tips.counted(), tips.band_area(), band, prm.scan_view);
+  tip.hole_checked = true;
+  tip.missing_mm2 = h.missing_mm2;
+  tip.missing_seen_mm2 = h.missing_seen_mm2;
+  tip.hole_shift_z = h.shift_z;
+  tip.beyond_seen_mm2 = h.beyond_seen_mm2;
+}
+
 Expected<void, PlanError> check_tip_band(const TipEstimate& tip, std::size_t side, const PlanParams& prm) {
   static constexpr std::array<const char*, 2> kSide{"low-y", "high-y"};
   const char* name = kSide[side < 2 ? side : 1];
@@ -147,13 +163,26 @@ Expected<void, PlanError> check_tip_band(const TipEstimate& tip, std::size_t sid
                                  "foreleg tip on the %s side not supported: its band (%zu points) fits no round end",
                                  name, tip.points));
   const double shift = tip.centroid_shift_z;
-  if (std::abs(shift) > prm.max_tip_centroid_shift_mm)
+  if (std::abs(shift) <= prm.max_tip_centroid_shift_mm) return {};
+  if (tip.hole_checked) {
+    if (tip.beyond_seen_mm2 > prm.max_tip_beyond_seen_mm2)
+      return unexpected(make_error(PlanErrorCode::LandmarkUnsupported,
+                                   "foreleg tip on the %s side not supported: a hole in the scans hides its end: "
+                                   "%.0f mm2 of its round end beyond its largest distance that a scan pose sees is "
+                                   "missing",
+                                   name, std::min(tip.beyond_seen_mm2, 1e5)));
+    if (std::abs(tip.hole_shift_z) <= prm.max_tip_hole_shift_mm) return {};
     return unexpected(make_error(PlanErrorCode::LandmarkUnsupported,
-                                 "foreleg tip on the %s side not supported: band centroid %.1f mm %s the centre of its "
-                                 "round end (r %.1f mm, %zu points): the band's %s part is not seen",
-                                 name, std::abs(shift), shift > 0 ? "above" : "below", tip.end_radius, tip.points,
-                                 shift > 0 ? "lower" : "upper"));
-  return {};
+                                 "foreleg tip on the %s side not supported: a hole in the scans: %.0f mm2 of its band "
+                                 "that a scan pose sees is missing (it would move the tip %.1f mm %s)",
+                                 name, std::min(tip.missing_seen_mm2, 1e5), std::min(std::abs(tip.hole_shift_z), 1e3),
+                                 tip.hole_shift_z > 0 ? "up" : "down"));
+  }
+  return unexpected(make_error(PlanErrorCode::LandmarkUnsupported,
+                               "foreleg tip on the %s side not supported: band centroid %.1f mm %s the centre of its "
+                               "round end (r %.1f mm, %zu points): the band's %s part is not seen",
+                               name, std::abs(shift), shift > 0 ? "above" : "below", tip.end_radius, tip.points,
+                               shift > 0 ? "lower" : "upper"));
 }
 
 std::array<double, 6> cut_heights(const Landmarks& lm, const PlanParams& prm) {

@@ -27,20 +27,34 @@
 #include "algo/plan/end_finder.hpp"
 #include "algo/plan/plan_params.hpp"
 #include "algo/plan/plan_types.hpp"
+#include "algo/plan/tip_visibility.hpp"
 
 namespace ovicut::plan {
 
 // tip_cloud: the voxels before the filter and its verdict (end_finder.hpp);
-// tips, centre: the finders' reserved memory (centre: for tip_cloud.voxels).
+// tips, centre: the finders' reserved memory (centre: for tip_cloud.voxels);
+// view: the scan poses for the tip check (nullptr or none set: a lopsided
+// band is refused whatever the poses see).
 Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const PlanParams& prm,
-                                              const TipCloud& tip_cloud, EndFinder& tips, CentreLine& centre);
+                                              const TipCloud& tip_cloud, EndFinder& tips, CentreLine& centre,
+                                              TipVisibility* view = nullptr);
 // The same on the filtered cloud alone (nothing to put back).
 Expected<Landmarks, PlanError> find_landmarks(std::span<const cloud::Point> cloud, const PlanParams& prm);
 
 // A foreleg tip (side 0: low-y, 1: high-y) is refused when its band is not
 // seen whole (band_support.hpp): its centroid more than
 // max_tip_centroid_shift_mm above or below the centre of the round end
-// fitted to it, or no round end fits.
+// fitted to it, or no round end fits. A lopsided band checked against the
+// scan poses (tip.hole_checked, tip_visibility.hpp) is refused only when
+// its missing part that a pose sees would move the centroid by more than
+// max_tip_hole_shift_mm: a hole; missing where no pose sees, it stands.
+// A lopsided band (shift beyond max_tip_centroid_shift_mm) against the
+// scan poses in view: fills tip.hole_checked and what it found
+// (tip_visibility.hpp); tips: the finder of this tip (its candidates).
+// Nothing when view has no poses or the band is not lopsided.
+void check_band_against_scans(TipVisibility& view, std::span<const cloud::Point> cloud, const EndFinder& tips,
+                              const Eigen::Vector2d& centre, const PlanParams& prm, TipEstimate& tip);
+
 Expected<void, PlanError> check_tip_band(const TipEstimate& tip, std::size_t side, const PlanParams& prm);
 
 // The heights of cuts 1, 3, 4, 5, 6, 7 (in that order) from the landmarks.

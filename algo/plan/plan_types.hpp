@@ -30,6 +30,13 @@ struct LandmarkSupport {
 struct TipBandSupport {
   double centroid_shift_z_mm = 0;
   double end_radius_mm = 0;
+  // a lopsided band checked against the scan poses (tip_visibility.hpp):
+  // its missing area that a scan pose sees, that part's move of the
+  // centroid in height, and the round end's missing-but-seen area beyond
+  // the largest distance (0 when not checked)
+  double missing_seen_mm2 = 0;
+  double hole_shift_z_mm = 0;
+  double beyond_seen_mm2 = 0;  // the round end beyond the largest distance, missing but seen
 };
 
 struct Landmarks {

@@ -12,6 +12,9 @@ namespace ovicut::plan {
 namespace {
 constexpr std::size_t kMaxSlabPoints = 200000;
 constexpr std::size_t kMaxNodes = 4096;
+// the tip check's occupancy: 4 mm cells over a 1.2 x 1.2 x 2.4 m box (6.75 MB of bits,
+// ~1 MB of them used on a carcass's box; coarser cells beyond)
+constexpr std::size_t kMaxOccupancyCells = std::size_t{300} * 300 * 600;
 constexpr std::size_t kCut2TangentHalfWindow = 5;
 constexpr double kViaMarginMm = 10.0;
 constexpr std::array<int, 6> kHorizontalIds{1, 3, 4, 5, 6, 7};
@@ -23,6 +26,7 @@ Planner::Planner(const PlanParams& prm) : prm_(prm) {
   filter_.reserve(prm.max_voxels, static_cast<float>(2 * prm.voxel_mm));
   centre_.reserve(prm.max_voxels);
   tips_.reserve(EndFinder::kMaxCandidates);
+  tip_view_.reserve(prm.max_scans, kMaxOccupancyCells);
   const std::size_t slab_cap = std::min(kMaxSlabPoints, prm.max_voxels);
   for (auto& s : slabs_) s.reserve(slab_cap);
   for (auto& s : sparse_slabs_) s.reserve(slab_cap);
@@ -137,7 +141,8 @@ Expected<const Plan*, PlanError> Planner::plan(std::size_t points_in) {
     c.branch = -1;
   }
   const auto pts = filtered_.points();
-  auto lm = find_landmarks(pts, prm_, TipCloud{voxels_.points(), filter_.kept()}, tips_, centre_);
+  tip_view_.new_cloud();
+  auto lm = find_landmarks(pts, prm_, TipCloud{voxels_.points(), filter_.kept()}, tips_, centre_, &tip_view_);
   if (!lm) return unexpected(lm.error());
   plan_.landmarks = *lm;
   Landmarks& L = plan_.landmarks;

@@ -26,6 +26,7 @@
 #include "algo/plan/plan_params.hpp"
 #include "algo/plan/plan_types.hpp"
 #include "algo/plan/surface_path.hpp"
+#include "algo/plan/tip_visibility.hpp"
 
 namespace ovicut::plan {
 
@@ -37,6 +38,11 @@ class Planner {
   // Returns the number of points kept.
   std::size_t prepare(const cloud::VoxelGrid& grid);
   std::size_t prepare(std::span<const cloud::Point> voxels);
+  // The scanner pose ({S} in {O2}: Y^-1 A_i X) of each scan merged, for the
+  // foreleg tip check (tip_visibility.hpp); kept until set again. False
+  // (none kept: the check refuses every lopsided band, as without poses)
+  // when there are more than PlanParams::max_scans.
+  bool set_scanners(std::span<const Pose> scanners) { return tip_view_.set_scanners(scanners); }
   // Stage 2: landmarks, cuts, checks on the prepared cloud.
   Expected<const Plan*, PlanError> plan(std::size_t points_in);
 
@@ -56,6 +62,7 @@ class Planner {
   cloud::DensityFilter filter_;
   CentreLine centre_;
   EndFinder tips_;
+  TipVisibility tip_view_;
   std::array<cloud::PointCloud, 6> slabs_;
   std::array<cloud::PointCloud, 6> sparse_slabs_;  // the slabs' voxels the outlier filter removed (sparse_end.hpp)
   ContourTracer tracer_;

@@ -7,7 +7,9 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <vector>
 
+#include "algo/cloud/rigid.hpp"
 #include "app/cli/commands.hpp"
 #include "app/cli/exit_codes.hpp"
 #include "app/support/atomic_file.hpp"
@@ -54,6 +56,10 @@ int run_plan(const config::CellConfig& cfg, const PlanOptions& o) {
   }
   say("filtering");
   planner->prepare(merger.grid());
+  // the scanner of each scan in {O2}, for the foreleg tip check
+  std::vector<Pose> scanners;
+  for (const auto& s : *scans) scanners.push_back(cloud::scan_to_base(calib->Y, s.A, calib->X));
+  planner->set_scanners(scanners);
   say("planning");
   auto result = planner->plan(merged->points_in);
   if (tty) std::fprintf(stderr, "\r%50s\r", "");

@@ -8,6 +8,11 @@ plan::PlanParams plan_params_from_config(const config::CellConfig& cfg, const Po
   p.max_points =
       static_cast<std::size_t>(cfg.capacity.max_points_per_scan) * static_cast<std::size_t>(cfg.capacity.max_scans);
   p.max_waypoints_per_cut = static_cast<std::size_t>(cfg.capacity.max_waypoints_per_cut);
+  p.max_scans = static_cast<std::size_t>(cfg.capacity.max_scans);
+  p.scan_view.range_min_mm = cfg.scanner.range_min_mm;
+  p.scan_view.range_max_mm = cfg.scanner.range_max_mm;
+  p.scan_view.fov_h_deg = cfg.scanner.fov_h_deg;
+  p.scan_view.fov_v_deg = cfg.scanner.fov_v_deg;
   p.scan_robot_base = Y.inverse().t;
   p.tool = cfg.cutter.tool;
   p.opw = cfg.cut_robot.opw;

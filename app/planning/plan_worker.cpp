@@ -21,6 +21,7 @@ PlanWorker::PlanWorker(const config::CellConfig& cfg, const Pose& Y, std::string
   if (!crop_set_from_config(cfg, crop_)) throw std::runtime_error("crop_boxes: too many boxes");
   grid_.reserve(prm_.max_voxels, static_cast<float>(prm_.voxel_mm));
   planner_ = std::make_unique<plan::Planner>(prm_);
+  scanners_.reserve(prm_.max_scans);
   for (auto& v : transit_) v.resize(config::transit_points());
   for (auto& v : path_) v.resize(config::cut_path_points(cfg.capacity));
   thread_ = std::thread([this] { run(); });
@@ -72,10 +73,16 @@ void PlanWorker::work() {
   grid_.clear();
   cloud::MergeCounts counts;
   const std::size_t n = std::min(job_.scans.size(), job_.flange.size());
+  scanners_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     cloud::merge_carcass_scan(job_.Y, job_.flange[i], job_.X, crop_, job_.scans[i].points(), grid_, counts);
+    if (scanners_.size() < scanners_.capacity())
+      scanners_.push_back(cloud::scan_to_base(job_.Y, job_.flange[i], job_.X));
   }
   planner_->prepare(grid_);
+  // all poses or none: a pose left out would make what it sees look unseen
+  if (scanners_.size() < n) scanners_.clear();
+  planner_->set_scanners(scanners_);
   auto result = planner_->plan(counts.in);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   summary_ = PlanSummary{};

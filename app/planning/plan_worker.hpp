@@ -56,6 +56,7 @@ class PlanWorker final : public PlanService {
   plan::PlanParams prm_;
   cloud::CropSet crop_;
   cloud::VoxelGrid grid_;
+  std::vector<Pose> scanners_;  // each scan's scanner pose in {O2}, for the tip check (reserved)
   std::unique_ptr<plan::Planner> planner_;
   PlanJob job_{};
   std::array<std::vector<drivers::PathPoint>, plan::kCutCount> transit_, path_;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "algo/cloud/rigid.hpp"
 #include "plan_fixture.hpp"
 #include "sim/scanner/visible_truth.hpp"
 
@@ -99,6 +100,10 @@ inline AccuracySample plan_and_measure(const config::CellConfig& cfg, const sim:
   grid.reserve(prm.max_voxels, static_cast<float>(prm.voxel_mm));
   const std::size_t in = merge_set(cfg, set, X, Y, grid);
   planner->prepare(grid);
+  // the scanner poses, for the tip check (OVICUT_ACCURACY_NO_POSES: without, as older callers)
+  std::vector<Pose> scanners;
+  for (const Pose& A : set.flange) scanners.push_back(cloud::scan_to_base(Y, A, X));
+  if (!std::getenv("OVICUT_ACCURACY_NO_POSES")) planner->set_scanners(scanners);
   auto res = planner->plan(in);
   if (!res) {
     s.refused = true;
@@ -108,6 +113,11 @@ inline AccuracySample plan_and_measure(const config::CellConfig& cfg, const sim:
   }
   const plan::Plan& p = **res;
   const auto& L = p.landmarks;
+  if (std::getenv("OVICUT_ACCURACY_VERBOSE"))
+    for (std::size_t k = 0; k < 2; ++k)
+      if (L.tip_band[k].missing_seen_mm2 > 0 || L.tip_band[k].hole_shift_z_mm != 0)
+        std::printf("[tip %zu: shift %+.2f, missing seen %.0f mm2, hole shift %+.2f] ", k,
+                    L.tip_band[k].centroid_shift_z_mm, L.tip_band[k].missing_seen_mm2, L.tip_band[k].hole_shift_z_mm);
   if (std::getenv("OVICUT_ACCURACY_VERBOSE"))
     std::printf(
         "dz_neck %+.2f dz_foreleg %+.2f (tips %+.2f %+.2f) dz_hindleg %+.2f "

@@ -3,6 +3,7 @@
 // strays not.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -112,6 +113,119 @@ TEST(TipBand, BandWithItsLowerHalfHiddenIsRefused) {
   const std::string m = r.error().message.data();
   EXPECT_EQ(m.rfind("foreleg tip on the high-y side not supported", 0), 0u) << m;
   EXPECT_NE(m.find("lower part is not seen"), std::string::npos) << m;
+}
+
+// A scanner at pos looking at the end's far point ({S} in {O2}: +z the
+// optical axis).
+Pose scanner_at(const Vec3& pos) {
+  const Vec3 z = (Vec3(0, kFar + kR, 0) - pos).normalized();
+  const Vec3 x = z.cross(Vec3::UnitX()).normalized(), y = z.cross(x);
+  Pose T;
+  T.R.col(0) = x;
+  T.R.col(1) = y;
+  T.R.col(2) = z;
+  T.t = pos;
+  return T;
+}
+
+// The band's lower half missing (tip 3+ mm up, as above), checked against
+// one scan pose: seen by it, the missing half is a hole and the tip is
+// refused as one; where no pose sees it (a scanner straight above: the
+// lower half faces away), the truth lacks it too and the tip stands.
+// occluder: more of the cloud (not near the end), in the rays' way or not.
+TipEstimate lower_half_missing_checked(const Pose& scanner, const PlanParams& prm,
+                                       const std::vector<cloud::Point>& occluder = {}) {
+  std::vector<cloud::Point> all, pts;
+  add_sphere(all, 9000, -kR, 0.0);
+  for (const auto& p : all)
+    if (!(p.z() < 0 && std::hypot(p.x(), p.y()) >= kFar + kR - 5.5)) pts.push_back(p);
+  EndFinder f;
+  f.reserve(EndFinder::kMaxCandidates);
+  TipEstimate t;
+  EXPECT_EQ(f.find(TipCloud{pts, {}}, Eigen::Vector2d::Zero(), -100, 100, 1, kFar + kR, prm.tip_band_mm, t),
+            TipStatus::Ok);
+  TipVisibility view;
+  view.reserve(4, std::size_t{1} << 20);
+  const std::array<Pose, 1> poses{scanner};
+  EXPECT_TRUE(view.set_scanners(poses));
+  std::vector<cloud::Point> cloud = pts;
+  cloud.insert(cloud.end(), occluder.begin(), occluder.end());
+  check_band_against_scans(view, cloud, f, Eigen::Vector2d::Zero(), prm, t);
+  return t;
+}
+
+TEST(TipBand, LowerHalfMissingWhereAScanPoseSeesItIsRefusedAsAHole) {
+  const PlanParams prm;
+  // 500 mm out and 350 mm below the end: the lower half faces it
+  const TipEstimate t = lower_half_missing_checked(scanner_at(Vec3(0, kFar + kR + 500, -350)), prm);
+  ASSERT_GT(t.centroid_shift_z, prm.max_tip_centroid_shift_mm);
+  ASSERT_TRUE(t.hole_checked);
+  EXPECT_GT(t.missing_seen_mm2, 0.3 * t.missing_mm2);
+  EXPECT_LT(t.hole_shift_z, -prm.max_tip_hole_shift_mm);  // filling it would move the tip down
+  const auto r = check_tip_band(t, 1, prm);
+  ASSERT_FALSE(r.has_value());
+  const std::string m = r.error().message.data();
+  EXPECT_EQ(m.rfind("foreleg tip on the high-y side not supported: a hole in the scans", 0), 0u) << m;
+}
+
+TEST(TipBand, LowerHalfMissingWhereNoScanPoseSeesItIsAccepted) {
+  const PlanParams prm;
+  const TipEstimate t = lower_half_missing_checked(scanner_at(Vec3(0, kFar + kR, 600)), prm);
+  ASSERT_GT(t.centroid_shift_z, prm.max_tip_centroid_shift_mm);
+  ASSERT_TRUE(t.hole_checked);
+  EXPECT_GT(t.missing_mm2, 0.0);
+  EXPECT_EQ(t.missing_seen_mm2, 0.0);
+  EXPECT_TRUE(check_tip_band(t, 1, prm).has_value());
+}
+
+// The same scanner with a plate of the cloud half way to it: its rays to
+// the missing half are blocked, so no pose sees that half and it stands.
+TEST(TipBand, LowerHalfMissingBehindAnOccluderIsAccepted) {
+  const PlanParams prm;
+  const Vec3 pos(0, kFar + kR + 500, -350), mid = 0.5 * (pos + Vec3(0, kFar + kR, 0));
+  const Vec3 a = (pos - mid).normalized().cross(Vec3::UnitX()).normalized(), b = Vec3::UnitX();
+  std::vector<cloud::Point> plate;
+  for (int i = -40; i <= 40; ++i)
+    for (int j = -40; j <= 40; ++j) plate.emplace_back((mid + 2.0 * i * a + 2.0 * j * b).cast<float>());
+  const TipEstimate t = lower_half_missing_checked(scanner_at(pos), prm, plate);
+  ASSERT_TRUE(t.hole_checked);
+  EXPECT_GT(t.missing_mm2, 0.0);
+  EXPECT_EQ(t.missing_seen_mm2, 0.0);
+  EXPECT_TRUE(check_tip_band(t, 1, prm).has_value());
+}
+
+// The end's far cap (its last 6 mm) missing and the band's lower half too:
+// a scanner straight above sees the far cap's upper part but not the lower
+// half (it faces away from it). The hole hides the true extreme, so the tip is
+// refused as such, though the band's own mirror is seen by no pose.
+TEST(TipBand, FarCapMissingWhereAScanPoseSeesItIsRefusedAsHidingTheEnd) {
+  constexpr double kCap = 6.0;
+  std::vector<cloud::Point> all, pts;
+  add_sphere(all, 9000, -kR, 0.0);
+  for (const auto& p : all) {
+    const double d = std::hypot(p.x(), p.y());
+    if (d > kFar + kR - kCap || (p.z() < 0 && d >= kFar + kR - kCap - 5.5)) continue;
+    pts.push_back(p);
+  }
+  const PlanParams prm;
+  EndFinder f;
+  f.reserve(EndFinder::kMaxCandidates);
+  TipEstimate t;
+  ASSERT_EQ(f.find(TipCloud{pts, {}}, Eigen::Vector2d::Zero(), -100, 100, 1, kFar + kR - kCap, prm.tip_band_mm, t),
+            TipStatus::Ok);
+  TipVisibility view;
+  view.reserve(4, std::size_t{1} << 20);
+  const std::array<Pose, 1> poses{scanner_at(Vec3(0, kFar + kR, 600))};
+  ASSERT_TRUE(view.set_scanners(poses));
+  check_band_against_scans(view, pts, f, Eigen::Vector2d::Zero(), prm, t);
+  ASSERT_GT(t.centroid_shift_z, prm.max_tip_centroid_shift_mm);
+  ASSERT_TRUE(t.hole_checked);
+  EXPECT_LE(std::abs(t.hole_shift_z), prm.max_tip_hole_shift_mm);  // not the mirror's rule
+  EXPECT_GT(t.beyond_seen_mm2, prm.max_tip_beyond_seen_mm2);
+  const auto r = check_tip_band(t, 1, prm);
+  ASSERT_FALSE(r.has_value());
+  const std::string m = r.error().message.data();
+  EXPECT_NE(m.find("hides its end"), std::string::npos) << m;
 }
 
 TEST(ExtremeHeight, LowestEndRemovedByTheFilterIsPutBackStraysAreNot) {

@@ -8,7 +8,9 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "algo/cloud/rigid.hpp"
 #include "plan_fixture.hpp"
 
 namespace ovicut {
@@ -28,9 +30,16 @@ struct Planned {
     grid.reserve(prm.max_voxels, static_cast<float>(prm.voxel_mm));
     points_in = test::merge_set(cfg, set, grid);
   }
-  Expected<plan::Plan, plan::PlanError> plan(const plan::PlanParams& prm) {
+  // with_poses: the scanner poses given to the planner (the tip check tells
+  // a hole from a part no pose sees, tip_visibility.hpp)
+  Expected<plan::Plan, plan::PlanError> plan(const plan::PlanParams& prm, bool with_poses = false) {
     auto planner = std::make_unique<plan::Planner>(prm);
     planner->prepare(grid);
+    std::vector<Pose> scanners;
+    for (const Pose& A : set.flange) scanners.push_back(cloud::scan_to_base(cfg.sim.true_Y, A, cfg.sim.true_X));
+    if (with_poses) {
+      EXPECT_TRUE(planner->set_scanners(scanners));
+    }
     auto r = planner->plan(points_in);
     if (!r) return unexpected(r.error());
     return **r;
@@ -84,10 +93,13 @@ TEST(LandmarkSupport, TooFewNeckPointsRefusesNamingTheNeck) {
 
 // Family 2, seed 5040 at 0.3 mm noise: a simulated scanner hole hides the
 // lower half of the low-y tip's band (z_foreleg 2.1 mm off the truth when
-// planned; docs/planning.md). Refused naming that tip and why. With the
-// holes off the low-y tip passes the check (its shift is the hole's); the
-// high-y tip's band is seen lopsided by the scan poses themselves (shift
-// 2.5 mm with or without holes) and refused: a known limit, docs/planning.md.
+// planned; docs/planning.md). Refused naming that tip and why: without the
+// scan poses as a band not seen whole, with them as a hole (part of the
+// missing half is what a pose sees). With the holes off the low-y tip
+// passes the check (its shift is the hole's); the high-y tip's band is seen
+// lopsided by the scan poses themselves (shift 2.5 mm with or without
+// holes): refused without the poses, planned with them (what it lacks no
+// pose sees).
 TEST(LandmarkSupport, TipHiddenByAHoleRefusesNamingTheTip) {
   const auto carcass = sim::CarcassModel::random_family2(5040);
   Planned holed(carcass, 5040, 0.3);
@@ -97,10 +109,34 @@ TEST(LandmarkSupport, TipHiddenByAHoleRefusesNamingTheTip) {
   const std::string m = r.error().message.data();
   EXPECT_EQ(m.rfind("foreleg tip on the low-y side not supported: band centroid", 0), 0u) << m;
   EXPECT_NE(m.find("lower part is not seen"), std::string::npos) << m;
+  auto rp = holed.plan(params(holed.cfg), true);
+  ASSERT_FALSE(rp.has_value());
+  const std::string mp = rp.error().message.data();
+  EXPECT_EQ(mp.rfind("foreleg tip on the low-y side not supported: a hole in the scans", 0), 0u) << mp;
   Planned whole(carcass, 5040, 0.3, 0.0);
   auto w = whole.plan(params(whole.cfg));
   const std::string mw = w ? std::string() : std::string(w.error().message.data());
   EXPECT_EQ(mw.find("low-y"), std::string::npos) << mw;
+  auto wp = whole.plan(params(whole.cfg), true);
+  EXPECT_TRUE(wp.has_value()) << wp.error().message.data();
+}
+
+// Family 2 seed 5149 at 0.1 mm: the lower part of the low-y tip's end is
+// seen by no scan pose, so its band leans (centroid 3.4 mm above the fitted
+// end's centre), in the truth too (its z_foreleg is 0.12 mm off the truth:
+// plan_accuracy_test, docs/planning.md). Refused without the scan poses;
+// with them the missing part is found unseen and the carcass is planned.
+TEST(LandmarkSupport, TipLopsidedWhereNoPoseSeesIsPlannedWithThePoses) {
+  const auto carcass = sim::CarcassModel::random_family2(5149);
+  Planned p(carcass, 5149, 0.1);
+  auto r = p.plan(params(p.cfg));
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(std::string(r.error().message.data()).find("lower part is not seen"), std::string::npos)
+      << r.error().message.data();
+  auto rp = p.plan(params(p.cfg), true);
+  ASSERT_TRUE(rp.has_value()) << rp.error().message.data();
+  EXPECT_GT(rp->landmarks.tip_band[0].centroid_shift_z_mm, params(p.cfg).max_tip_centroid_shift_mm);
+  EXPECT_EQ(rp->landmarks.tip_band[0].missing_seen_mm2, 0.0);
 }
 
 }  // namespace
