@@ -79,6 +79,10 @@ std::string plan_json_text(const plan::Plan& plan, double plan_time_ms) {
       num(s, "band_shift_mm", band.centroid_shift_z_mm, "%.2f");
       s += ", ";
       num(s, "end_radius_mm", band.end_radius_mm, "%.2f");
+      s += ", ";
+      num(s, "hole_shift_mm", band.hole_shift_z_mm, "%.2f");
+      s += ", ";
+      num(s, "beyond_seen_mm2", band.beyond_seen_mm2, "%.1f");
     }
     s += "}";
   }

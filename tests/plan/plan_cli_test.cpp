@@ -105,6 +105,8 @@ TEST_F(PlanCli, ScansToPlanPictureAndRapid) {
     EXPECT_GT(t.at("points").get<int>(), 0) << tip;
     EXPECT_NEAR(t.at("end_radius_mm").get<double>(), 22.5, 4.0) << tip;
     EXPECT_LE(std::abs(t.at("band_shift_mm").get<double>()), 2.0) << tip;
+    EXPECT_GE(t.at("beyond_seen_mm2").get<double>(), 0.0) << tip;
+    EXPECT_LE(std::abs(t.at("hole_shift_mm").get<double>()), 1.0) << tip;
   }
   EXPECT_FALSE(lm.at("support").at("z_neck").contains("band_shift_mm"));
   ASSERT_EQ(j.at("cuts").size(), 7u);
