@@ -60,8 +60,8 @@ const char* to_string(Reaction r) {
 }
 
 bool AlarmList::raise(AlarmCode c, hal::Nanos now, std::uint32_t carcass, std::int32_t detail) {
+  if (active(c)) return false;  // still the same occurrence: not counted again
   ++total_;
-  if (active(c)) return false;
   if (n_ == kCapacity) return false;  // full: the first kCapacity alarms say enough
   a_[n_++] = Alarm{c, now, carcass, detail};
   return true;

@@ -59,7 +59,8 @@ struct Alarm {
 };
 
 // The alarms that are active now (raised and not yet cleared). Raising an
-// active code again only counts it; the list keeps the first occurrence.
+// active code again changes nothing (the list keeps the first occurrence):
+// raised_total counts occurrences, not how often a held condition is seen.
 class AlarmList {
  public:
   static constexpr std::size_t kCapacity = 16;
