@@ -101,8 +101,7 @@ inline AccuracySample plan_and_measure(const config::CellConfig& cfg, const sim:
   const std::size_t in = merge_set(cfg, set, X, Y, grid);
   planner->prepare(grid);
   // the scanner poses, for the tip check (OVICUT_ACCURACY_NO_POSES: without, as older callers)
-  std::vector<Pose> scanners;
-  for (const Pose& A : set.flange) scanners.push_back(cloud::scan_to_base(Y, A, X));
+  const std::vector<Pose> scanners = scanner_poses(set, X, Y);
   if (!std::getenv("OVICUT_ACCURACY_NO_POSES")) planner->set_scanners(scanners);
   auto res = planner->plan(in);
   if (!res) {

@@ -129,16 +129,17 @@ TEST_P(PlanSim, RandomCarcassesMatchTheTruth) {
     ASSERT_TRUE(r.has_value()) << r.error();
     const std::size_t in = test::merge_set(cfg, set, grid);
     planner->prepare(grid);
+    const std::vector<Pose> scanners = test::scanner_poses(set, cfg.sim.true_X, cfg.sim.true_Y);
+    planner->set_scanners(scanners);  // as the plan worker: the tip check knows what each pose sees
     auto res = planner->plan(in);
     if (!res) {
       ++refused;
-      // A tip whose band is not seen whole is refused by design (the check,
-      // band_support.hpp; measured on carcasses 1032, 1041: that tip 4.6
-      // and 2.1 mm off the truth): not an error, as in plan_accuracy_test.
-      // Any other refusal is.
+      // A tip hidden by a hole in the scans is refused by design (the
+      // checks of band_support.hpp and tip_visibility.hpp): not an error,
+      // as in plan_accuracy_test. Any other refusal is.
       const std::string m = res.error().message.data();
       std::printf("refused: carcass %llu: %s\n", static_cast<unsigned long long>(seed), m.c_str());
-      if (m.find("foreleg tip on the") != 0 || m.find("part is not seen") == std::string::npos)
+      if (m.find("foreleg tip on the") != 0 || m.find("a hole in the scans") == std::string::npos)
         ADD_FAILURE() << "carcass " << seed << ": " << m;
       continue;
     }
