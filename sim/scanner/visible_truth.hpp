@@ -6,7 +6,7 @@
 //   - every scan rendered noise-free at spacing_mm, merged in {O2};
 //   - area: each rendered point stands for its pixel's footprint on the
 //     surface (distance^2 x the pixel's solid angle / cos(incidence), the
-//     exact normal), divided by the number of scans that see that spot (each
+//     model's normal), divided by the number of scans that see that spot (each
 //     tested as the scanner renders: field of view, range, incidence, first
 //     hit of the ray); so each patch of what the scans see counts once by
 //     its area however many scans saw it, without cells (a cell grid counts
