@@ -15,6 +15,17 @@ constexpr double kPi = 3.14159265358979323846;
 // end_finder's area of a band point is a = r_k^2 (r_k: the distance to its
 // k-th neighbour, k = 8), standing for pi r_k^2 / k of surface
 constexpr double kMm2PerArea = kPi / 8.0;
+
+// Whether the cloud holds a counted point within kMissMm of q: is the
+// surface there in the cloud? (brute force: `near` is a leg's end, a few
+// hundred points)
+bool in_cloud(const Vec3& q, std::span<const cloud::Point> near, std::span<const std::uint8_t> good) {
+  const cloud::Point qf = q.cast<float>();
+  constexpr auto miss2 = static_cast<float>(kMissMm * kMissMm);
+  for (std::size_t j = 0; j < near.size(); ++j)
+    if (good[j] && (near[j] - qf).squaredNorm() <= miss2) return true;
+  return false;
+}
 }  // namespace
 
 void TipVisibility::reserve(std::size_t max_scans, std::size_t max_cells) {
@@ -109,7 +120,6 @@ BandHole TipVisibility::band_hole(std::span<const cloud::Point> occluders, std::
   const Vec3& m = band.end_centre;
   const double R = band.end_radius;
   if (R <= 0) return out;
-  const float miss2 = static_cast<float>(kMissMm * kMissMm);
   double whole = 0, moment = 0;
   for (std::size_t i = 0; i < near.size(); ++i) {
     if (area[i] <= 0) continue;
@@ -117,11 +127,7 @@ BandHole TipVisibility::band_hole(std::span<const cloud::Point> occluders, std::
     out.band_mm2 += area[i];
     // the mirror about the end's centre height: as far from the centre line
     const Vec3 q(near[i].x(), near[i].y(), 2 * m.z() - near[i].z());
-    const cloud::Point qf = q.cast<float>();
-    bool present = false;
-    for (std::size_t j = 0; j < near.size() && !present; ++j)
-      present = good[j] && (near[j] - qf).squaredNorm() <= miss2;
-    if (present) continue;
+    if (in_cloud(q, near, good)) continue;
     out.missing_mm2 += area[i];
     const Vec3 n = (q - m).normalized();
     if (!seen(q, n, m, R, view)) continue;
@@ -150,11 +156,7 @@ BandHole TipVisibility::band_hole(std::span<const cloud::Point> occluders, std::
         const Vec3 n = ct * u + st * (std::cos(ph) * e1 + std::sin(ph) * e2);
         const Vec3 q = m + R * n;
         if ((q.head<2>() - band.centre_line).norm() < band.d_max + kBeyondMm) continue;
-        const cloud::Point qf = q.cast<float>();
-        bool present = false;
-        for (std::size_t j = 0; j < near.size() && !present; ++j)
-          present = good[j] && (near[j] - qf).squaredNorm() <= miss2;
-        if (present) continue;
+        if (in_cloud(q, near, good)) continue;
         out.beyond_missing_mm2 += dA;
         if (seen(q, n, m, R, view)) out.beyond_seen_mm2 += dA;
       }

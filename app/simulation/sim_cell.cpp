@@ -1,6 +1,7 @@
 #include "app/simulation/sim_cell.hpp"
 
 #include "app/simulation/report_observer.hpp"
+#include "app/simulation/sim_calibration.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -9,7 +10,6 @@
 #include <optional>
 #include <thread>
 
-#include "algo/calib/robust.hpp"
 #include "app/calibration/calib_json.hpp"
 #include "app/cell/cell_journal.hpp"
 #include "app/journal/journal.hpp"
@@ -20,7 +20,6 @@
 #include "app/planning/plan_worker.hpp"
 #include "drivers/valve_terminal/valve_terminal.hpp"
 #include "hal/linux/libmodbus_master.hpp"
-#include "sim/calib/calib_samples.hpp"
 #include "sim/can/virtual_can_bus.hpp"
 #include "sim/carcass/carcass_model.hpp"
 #include "sim/cell/sim_scanner.hpp"
@@ -68,39 +67,6 @@ struct SimCell::Impl {
   auto with_model(F&& f) {
     if (server) return server->with_model(std::forward<F>(f));
     return f(*local_model);
-  }
-
-  void calibrate() {
-    // A calibration from the calibration generator: samples of the true cell
-    // with the configured pose noise, solved by the robust method.
-    sim::CalibSimOptions co;
-    co.samples = static_cast<std::size_t>(cfg.sim.calibration_samples);
-    co.noise_rot_deg = cfg.calibration.noise_rot_deg;
-    co.noise_mm = cfg.calibration.noise_mm;
-    co.seed = cfg.sim.seed + 17;
-    co.scan_robot = cfg.scan_robot.opw;
-    co.cut_robot = cfg.cut_robot.opw;
-    co.scan_limits = cfg.scan_robot.limits;
-    co.cut_limits = cfg.cut_robot.limits;
-    calib::Estimate truth{cfg.sim.true_X, cfg.sim.true_Y, cfg.sim.true_Z};
-    auto set = std::make_unique<sim::CalibSimSet>();
-    if (!sim::generate_calib_samples(truth, co, *set)) throw std::runtime_error("calibration sample generator failed");
-    calib::RobustOptions ro;
-    ro.noise.rot_rad = deg2rad(std::max(cfg.calibration.noise_rot_deg, 1e-4));
-    ro.noise.trans_mm = std::max(cfg.calibration.noise_mm, 1e-3);
-    auto out = calib::solve_robust(set->measured.span(), ro);
-    if (!out) throw std::runtime_error("simulated calibration failed");
-    X = out->est.X;
-    Y = out->est.Y;
-    calib_valid = out->rms_rot_deg <= cfg.calibration.max_residual_rot_deg &&
-                  out->rms_trans_mm <= cfg.calibration.max_residual_mm;
-    if (!opt.out_dir.empty()) {
-      app::CalibFile f = app::calib_file_from_result(*out);
-      f.date = app::format_iso8601_utc(std::chrono::system_clock::now());
-      calib_date = f.date;
-      f.samples_total = static_cast<int>(set->measured.size());
-      (void)app::write_calib_json(opt.out_dir + "/calib.json", f);
-    }
   }
 
   // The master's timeout against the in-process server (see build()).
@@ -156,7 +122,11 @@ struct SimCell::Impl {
       X = opt.calibration->X;
       Y = opt.calibration->Y;
     } else if (!opt.calibrate) {
-      calibrate();
+      SimCalibration c = calibrate_simulated_cell(cfg, opt.out_dir);
+      X = c.X;
+      Y = c.Y;
+      calib_valid = c.valid;
+      calib_date = c.date;
     }
     std::optional<app::JournalRecovery> recovered;
     if (!opt.journal.empty()) {

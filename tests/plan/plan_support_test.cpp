@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "algo/cloud/rigid.hpp"
 #include "plan_fixture.hpp"
 
 namespace ovicut {
@@ -35,8 +34,7 @@ struct Planned {
   Expected<plan::Plan, plan::PlanError> plan(const plan::PlanParams& prm, bool with_poses = false) {
     auto planner = std::make_unique<plan::Planner>(prm);
     planner->prepare(grid);
-    std::vector<Pose> scanners;
-    for (const Pose& A : set.flange) scanners.push_back(cloud::scan_to_base(cfg.sim.true_Y, A, cfg.sim.true_X));
+    const std::vector<Pose> scanners = test::scanner_poses(set, cfg.sim.true_X, cfg.sim.true_Y);
     if (with_poses) {
       EXPECT_TRUE(planner->set_scanners(scanners));
     }
