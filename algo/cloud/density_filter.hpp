@@ -19,6 +19,7 @@
 #include <span>
 #include <vector>
 
+#include "algo/cloud/huge_alloc.hpp"
 #include "algo/cloud/point_cloud.hpp"
 #include "algo/cloud/voxel_grid.hpp"
 
@@ -40,10 +41,13 @@ class DensityFilter {
   [[nodiscard]] std::span<const std::uint8_t> kept() const { return kept_; }
 
  private:
+  // In 2 MB pages (huge_alloc.hpp): fewer first-touch page faults.
+  template <typename T>
+  using Array = std::vector<T, HugePageAllocator<T>>;
   VoxelGrid cells_;
-  std::vector<std::uint32_t> cell_of_point_;  // per input point: its cell's index in cells_, or kNone
-  std::vector<std::uint32_t> nsum_;           // per cell of cells_: the 27-cell sum
-  std::vector<std::uint8_t> kept_;            // per input point
+  Array<std::uint32_t> cell_of_point_;  // per input point: its cell's index in cells_, or kNone
+  Array<std::uint32_t> nsum_;           // per cell of cells_: the 27-cell sum
+  Array<std::uint8_t> kept_;            // per input point
 };
 
 }  // namespace ovicut::cloud

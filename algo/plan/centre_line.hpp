@@ -50,6 +50,7 @@
 
 #include <Eigen/Core>
 
+#include "algo/cloud/huge_alloc.hpp"
 #include "algo/cloud/point_cloud.hpp"
 
 namespace ovicut::plan {
@@ -112,12 +113,16 @@ class CentreLine {
   [[nodiscard]] Eigen::Vector2d xy(std::size_t s, const Bin& b) const {
     return c0_[s] + static_cast<double>(b.r) * Eigen::Vector2d(std::cos(b.theta), std::sin(b.theta));
   }
-  std::vector<Key> keys_;
-  std::vector<Polar> polar_;
+  // The large arrays in 2 MB pages (huge_alloc.hpp): a carcass's first
+  // touches of them were ~680 4 KB page faults, a few ms of system time.
+  template <typename T>
+  using Array = std::vector<T, cloud::HugePageAllocator<T>>;
+  Array<Key> keys_;
+  Array<Polar> polar_;
   std::vector<int> seq_;             // the occupied bins in angle order
-  std::vector<Bin> grid_;            // kMaxSlices x kBins
+  Array<Bin> grid_;                  // kMaxSlices x kBins
   std::vector<Eigen::Vector2d> c0_;  // per slice: the polar origin
-  std::vector<char> drop_;           // per grid bin
+  Array<char> drop_;                 // per grid bin
   double length_ = 0;
   Eigen::Vector2d moment_ = Eigen::Vector2d::Zero();
   double second_ = 0;

@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
   cal.samples = cal.samples_total = 50;
   cal.date = app::format_iso8601_utc(std::chrono::system_clock::now());
   if (auto w = app::write_calib_json(out_dir + "/calib.json", cal); !w) {
-    std::fprintf(stderr, "bench_plan_gen: %s\n", w.error().c_str());
+    std::fprintf(stderr, "bench_plan_gen: %s\n", w.error().what.c_str());
     return 1;
   }
 
