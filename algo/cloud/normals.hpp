@@ -5,12 +5,12 @@
 // zero if fewer than 3 neighbours are found or they are collinear.
 #include <cstddef>
 
-#include "algo/cloud/kdtree.hpp"
+#include "algo/cloud/point_buckets.hpp"
 
 namespace ovicut::cloud {
 
 inline constexpr std::size_t kMaxNormalK = 64;
 
-Eigen::Vector3f normal_at(const KdTree& tree, const Point& q, std::size_t k, const Point& inside);
+Eigen::Vector3f normal_at(const PointBuckets& index, const Point& q, std::size_t k, const Point& inside);
 
 }  // namespace ovicut::cloud

@@ -8,8 +8,8 @@
 //   (tool_frame.hpp) -> transit via-points (transit.hpp) -> reachability
 //   (reachability.hpp).
 // All memory is reserved by the constructor from the capacities in
-// PlanParams; planning allocates nothing of its own afterwards (nanoflann
-// builds cut 2's small k-d tree with malloc, bounded by the band's capacity).
+// PlanParams; planning allocates nothing afterwards (cut 2's band index,
+// cloud::PointBuckets, is reserved too).
 // Not thread-safe; one Planner per planning thread. The returned Plan lives
 // in the Planner until the next call.
 #include <array>

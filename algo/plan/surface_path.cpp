@@ -7,9 +7,16 @@
 #include "algo/plan/resample.hpp"
 
 namespace ovicut::plan {
+namespace {
+// The band's index: cells of about 4 x 4 points of a 2 mm voxel surface;
+// up to 2^18 cells (1 MB), coarser for a band longer than ~1.3 m.
+constexpr float kCellMm = 8.f;
+constexpr std::size_t kMaxCells = std::size_t{1} << 18;
+}  // namespace
 
 void SurfacePath::reserve(std::size_t max_band, std::size_t max_out) {
   band_.reserve(max_band);
+  index_.reserve(max_band, kMaxCells);
   line_.reserve(max_out);
   path_.reserve(max_out);
 }
@@ -27,7 +34,7 @@ bool SurfacePath::build(std::span<const cloud::Point> cloud, const Vec3& c, cons
     if ((p - (cf + t * d)).squaredNorm() <= b2 && !band_.push_back(p)) break;
   }
   if (band_.size() < 16) return false;
-  tree_.build(band_.points());
+  if (!index_.build(band_.points(), kCellMm)) return false;
   const double L = (a - c).norm();
   const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(L / spacing_mm)));
   if (n + 1 > line_.capacity()) return false;
@@ -35,7 +42,7 @@ bool SurfacePath::build(std::span<const cloud::Point> cloud, const Vec3& c, cons
   line_.push_back(c);
   for (std::size_t i = 1; i < n; ++i) {
     const Vec3 q = c + (a - c) * (static_cast<double>(i) / static_cast<double>(n));
-    line_.push_back(band_[tree_.nearest(q.cast<float>())].cast<double>());
+    line_.push_back(band_[index_.nearest(q.cast<float>())].cast<double>());
   }
   line_.push_back(a);
   path_.clear();
@@ -43,7 +50,7 @@ bool SurfacePath::build(std::span<const cloud::Point> cloud, const Vec3& c, cons
   // Resampling interpolates between surface points; put the inner points
   // back on the surface (where a projection jumped, the chord left it).
   for (std::size_t i = 1; i + 1 < path_.size(); ++i)
-    path_[i] = band_[tree_.nearest(path_[i].cast<float>())].cast<double>();
+    path_[i] = band_[index_.nearest(path_[i].cast<float>())].cast<double>();
   if (path_.size() > cut.waypoints.capacity()) return false;
   // least-squares plane
   Vec3 mean = Vec3::Zero();
@@ -58,7 +65,7 @@ bool SurfacePath::build(std::span<const cloud::Point> cloud, const Vec3& c, cons
     w.p = p;
     const Eigen::Vector3f inside(static_cast<float>(centre.x()), static_cast<float>(centre.y()),
                                  static_cast<float>(p.z()));
-    Vec3 nrm = cloud::normal_at(tree_, p.cast<float>(), 16, inside).cast<double>();
+    Vec3 nrm = cloud::normal_at(index_, p.cast<float>(), 16, inside).cast<double>();
     if (nrm.norm() < 0.5) {
       nrm = Vec3(p.x() - centre.x(), p.y() - centre.y(), 0);
       nrm = nrm.norm() > 0 ? Vec3(nrm.normalized()) : Vec3(Vec3::UnitX());

@@ -2,7 +2,8 @@
 // Cut 2 (cutting-scheme.md): on the surface from c (first waypoint of cut 5)
 // to a (first waypoint of cut 1). The straight line c -> a is sampled every
 // spacing_mm, each sample moved to the nearest point of the carcass cloud
-// (nanoflann, over the band of points within band_mm of the segment), the
+// (over the band of points within band_mm of the segment, indexed by
+// cloud::PointBuckets), the
 // ends kept exactly at c and a, and the polyline resampled by arc length.
 // Its plane is the least-squares plane through the waypoints; when they are
 // (nearly) collinear that plane is not defined and the plane through c -> a
@@ -14,7 +15,7 @@
 #include <span>
 #include <vector>
 
-#include "algo/cloud/kdtree.hpp"
+#include "algo/cloud/point_buckets.hpp"
 #include "algo/cloud/point_cloud.hpp"
 #include "algo/plan/plan_types.hpp"
 
@@ -30,7 +31,7 @@ class SurfacePath {
 
  private:
   cloud::PointCloud band_;
-  cloud::KdTree tree_;
+  cloud::PointBuckets index_;
   std::vector<Vec3> line_, path_;
 };
 

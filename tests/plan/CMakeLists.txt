@@ -1,7 +1,7 @@
 # The planner: point clouds (algo/cloud), cut planning (algo/plan), the scan
 # and plan files (app/scanning, app/planning).
 ovicut_test(plan_unit_test
-  SOURCES readers_test.cpp cloud_test.cpp path_fit_test.cpp end_finder_test.cpp sparse_end_test.cpp
+  SOURCES readers_test.cpp cloud_test.cpp point_buckets_test.cpp path_fit_test.cpp end_finder_test.cpp sparse_end_test.cpp
           contour_branch_test.cpp centre_line_test.cpp transit_test.cpp
   LINKS ovicut_app
   LABELS unit)
