@@ -50,8 +50,13 @@ bool PointBuckets::build(std::span<const Point> pts, float cell_mm) {
   }
   const Point ext = hi - lo;
   float cell = cell_mm;
+  // (in double: a first guess may be far beyond any integer type)
+  auto cells_at = [&](float c) {
+    auto d = [&](float e) { return std::floor(static_cast<double>(e) / static_cast<double>(c)) + 1.0; };
+    return d(ext.x()) * d(ext.y()) * d(ext.z());
+  };
+  while (cells_at(cell) > static_cast<double>(max_cells_)) cell *= 1.25f;
   auto dim = [&](float e) { return static_cast<std::size_t>(e / cell) + 1; };
-  while (dim(ext.x()) * dim(ext.y()) * dim(ext.z()) > max_cells_) cell *= 1.25f;
   cell_ = cell;
   inv_ = 1.f / cell;
   lo_ = lo;
@@ -84,7 +89,7 @@ bool PointBuckets::build(std::span<const Point> pts, float cell_mm) {
 }
 
 std::size_t PointBuckets::knn(const Point& q, std::size_t k, std::uint32_t* idx, float* d2) const {
-  if (pts_.empty() || k == 0) return 0;
+  if (pts_.empty() || k == 0 || !q.allFinite()) return 0;
   k = std::min(k, pts_.size());
   constexpr std::size_t kMaxK = 256;
   k = std::min(k, kMaxK);

@@ -31,11 +31,12 @@ class PointBuckets {
   bool build(std::span<const Point> pts, float cell_mm);
   [[nodiscard]] bool empty() const { return pts_.empty(); }
   [[nodiscard]] float cell_mm() const { return cell_; }
-  // The k nearest points to q (k <= capacity of idx and d2): indices into
-  // the built span and squared distances, nearest first. Returns how many
-  // were found (min(k, number of points)).
+  // The k nearest points to q (k <= capacity of idx and d2, at most 256):
+  // indices into the built span and squared distances, nearest first.
+  // Returns how many were found: min(k, 256, number of points), 0 for a
+  // non-finite q.
   std::size_t knn(const Point& q, std::size_t k, std::uint32_t* idx, float* d2) const;
-  // Index of the nearest point (the index must not be empty).
+  // Index of the nearest point (the index must not be empty, q finite).
   [[nodiscard]] std::uint32_t nearest(const Point& q) const {
     std::uint32_t i = 0;
     float d = 0;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -84,6 +85,8 @@ TEST(PointBuckets, CoarsensCellsToTheReservedCountAndRefusesTooManyPoints) {
   ASSERT_EQ(b.knn(q, 4, idx, d2), 4u);
   const std::vector<Hit> want = brute_knn(pts, q, 4);
   for (std::size_t j = 0; j < 4; ++j) EXPECT_EQ(idx[j], want[j].i);
+  // a non-finite query finds nothing
+  EXPECT_EQ(b.knn(Point(std::nanf(""), 0.f, 0.f), 4, idx, d2), 0u);
   // fewer points than k: all of them
   const std::vector<Point> two{Point(0, 0, 0), Point(1, 0, 0)};
   ASSERT_TRUE(b.build(two, 1.f));
