@@ -1,7 +1,6 @@
 # Every dependency is a Debian 12 package (scripts/setup.sh installs them);
 # configuring and building download nothing.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(nanoflann REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)   # ships only a .pc file

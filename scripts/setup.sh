@@ -6,7 +6,7 @@ set -euo pipefail
 what=${1:-build}
 
 build_pkgs=(build-essential cmake ninja-build pkg-config git ccache
-  libeigen3-dev libnanoflann-dev libmodbus-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+  libeigen3-dev libmodbus-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcivetweb-dev libmosquitto-dev libaravis-dev
   libusb-1.0-0-dev zlib1g-dev)
 # libusb-1.0-0-dev and zlib1g-dev: aravis-0.8.pc lists them in Requires.private,

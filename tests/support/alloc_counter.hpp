@@ -1,5 +1,5 @@
 #pragma once
-// Heap allocations counted at the malloc level (nanoflann and C libraries call
+// Heap allocations counted at the malloc level (C libraries such as libmodbus call
 // malloc directly, invisible to an operator-new counter). The test binary that
 // links ovicut_test_support replaces malloc/calloc/realloc/free with wrappers
 // around glibc's __libc_* functions. Under the sanitizers, which own malloc,
