@@ -24,6 +24,8 @@ Mat9 kron(const Mat3& a, const Mat3& b) {
 }
 
 // Pseudo-inverse of a symmetric positive semi-definite 9 x 9 matrix.
+// (Products of 9 x 9 and 9 x 3 blocks here are lazy, coefficient-wise: at
+// these sizes Eigen's blocked GEMM spends more time packing than multiplying.)
 Mat9 pinv_psd(const Mat9& S) {
   Eigen::SelfAdjointEigenSolver<Mat9> es(S);
   const Vec9 ev = es.eigenvalues();
@@ -54,7 +56,7 @@ Rotations closed_form_rotations(SampleSpan s, std::span<const bool> use) {
   for (int k = 0; k < 9; ++k) {
     Mat9 Hk = Mat9::Zero();
     for (int j = 0; j < 9; ++j) Hk += Sp(j, k) * G[static_cast<std::size_t>(j)];
-    Mx.noalias() -= Hk.transpose() * G[static_cast<std::size_t>(k)];
+    Mx.noalias() -= Hk.transpose().lazyProduct(G[static_cast<std::size_t>(k)]);
   }
   Eigen::SelfAdjointEigenSolver<Mat9> es(0.5 * (Mx + Mx.transpose()));
   Mat3 MX = unvec(es.eigenvectors().col(0));
@@ -93,7 +95,7 @@ bool solve_translations(SampleSpan s, std::span<const bool> use, Estimate& e) {
     P.block<3, 3>(0, 3) = -Mat3::Identity();
     P.block<3, 3>(0, 6) = -RYC;
     const Vec3 c = e.Y.R * s[i].C.t - s[i].A.t - s[i].A.R * e.X.R * s[i].B.t;
-    N.noalias() += P.transpose() * P;
+    N.noalias() += P.transpose().lazyProduct(P);
     b.noalias() += P.transpose() * c;
   }
   Eigen::LDLT<Mat9> ldlt(N);
@@ -144,11 +146,11 @@ Identifiability identifiability(SampleSpan s, std::span<const bool> use, const E
     J.block<3, 3>(0, 0) = -E.transpose() * s[i].B.R.transpose();
     J.block<3, 3>(0, 3) = (s[i].C.R * e.Z.R).transpose();
     J.block<3, 3>(0, 6) = Mat3::Identity();
-    HR.noalias() += J.transpose() * J;
+    HR.noalias() += J.transpose().lazyProduct(J);
     J.block<3, 3>(0, 0) = s[i].A.R;
     J.block<3, 3>(0, 3) = -Mat3::Identity();
     J.block<3, 3>(0, 6) = -e.Y.R * s[i].C.R;
-    Ht.noalias() += J.transpose() * J;
+    Ht.noalias() += J.transpose().lazyProduct(J);
     n += 1;
   }
   Identifiability id;

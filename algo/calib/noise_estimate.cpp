@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "algo/calib/residual_model.hpp"
+#include "algo/calib/whitening.hpp"
 
 namespace ovicut::calib {
 namespace {
@@ -21,21 +22,6 @@ constexpr double kOrientStart = 0.1;
 // components. 147 kB of solver stack, no heap.
 using Factors = std::array<Mat6, kMaxSamples>;
 
-// W = L^-1 for a lower-triangular 6 x 6 L, by forward substitution (Eigen's
-// general triangular solver costs more than the whole product at this size).
-Mat6 lower_inverse(const Mat6& L) {
-  Mat6 W = Mat6::Zero();
-  for (int j = 0; j < 6; ++j) {
-    W(j, j) = 1.0 / L(j, j);
-    for (int i = j + 1; i < 6; ++i) {
-      double acc = 0;
-      for (int k = j; k < i; ++k) acc += L(i, k) * W(k, j);
-      W(i, j) = -acc / L(i, i);
-    }
-  }
-  return W;
-}
-
 // Huber loss on the whitened residual's norm sqrt(chi^2), written in chi^2:
 // quadratic up to the corner k2, linear in sqrt(chi^2) beyond.
 double huber(double chi2, double k2) { return chi2 <= k2 ? chi2 : 2.0 * std::sqrt(k2 * chi2) - k2; }
@@ -48,11 +34,18 @@ double median_of(const Chi2& v, std::size_t n) {
   return *mid;
 }
 
-double cost_at(SampleSpan s, const Mask& use, const Estimate& e, const Factors& L, double k2) {
+// The rotation residuals of the inliers at the last estimate whose cost was
+// evaluated: when that estimate is taken, the next linearisation starts from
+// them instead of taking the log again. 12 kB of solver stack.
+using Rotations = std::array<Vec3, kMaxSamples>;
+
+double cost_at(SampleSpan s, const Mask& use, const Estimate& e, const Factors& L, double k2, Rotations& theta) {
   double cost = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (!use[i]) continue;
-    const Vec6 r = L[i] * sample_residual(s[i], e);
+    const Vec6 r_raw = sample_residual(s[i], e);
+    theta[i] = r_raw.head<3>();
+    const Vec6 r = L[i] * r_raw;
     cost += huber(r.squaredNorm(), k2);
   }
   return cost;
@@ -73,6 +66,8 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
   // must not make a covariance singular.
   const double vr_floor = vr * 1e-8, vt_floor = vt * 1e-8;
   Factors L;
+  Rotations theta;
+  bool theta_known = false;  // theta holds the inliers' rotation residuals at e
   Chi2 chi2{};
   Mask prev{};
   bool dropped_r = false, dropped_t = false, dropped_o = false;
@@ -85,33 +80,39 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
     Mat18 N = Mat18::Zero(), D = Mat18::Zero(), Mt = Mat18::Zero(), Mo = Mat18::Zero();
     Vec18 g = Vec18::Zero();
     double cost = 0, q_all = 0, q_t = 0, tr_t = 0, q_o = 0, tr_o = 0;
-    const auto accumulate = [&](const Mat6& Linv, const Vec6& r_raw, const Jac6x18& J_raw) {
-      const Vec6 r = Linv * r_raw;
-      Jac6x18 J;
-      J.noalias() = Linv.lazyProduct(J_raw);
+    // r_w: the whitened residual W r (its squared norm is chi2).
+    const auto accumulate = [&](const Mat6& W, const Vec6& r, const Jac6x18& J_raw) {
+      const Mat18x6 Jt = whitened_jacobian_t(W, J_raw);  // (W J)^T; rows 9-17 of columns 0-2 zero
+      const auto Jt_rot = Jt.leftCols<3>(), Jt_tr = Jt.rightCols<3>();
       const double c = r.squaredNorm();
       const double w = huber_weight(c, o.huber_chi2);
       cost += huber(c, o.huber_chi2);
-      // Coefficient-wise products: at 18 x 6 the blocked GEMM behind
-      // rankUpdate spends more time packing than multiplying.
-      N.triangularView<Eigen::Lower>() += J.transpose().lazyProduct(J);
-      if (w < 1.0) D.triangularView<Eigen::Lower>() += (1.0 - w) * J.transpose().lazyProduct(J);
-      g.noalias() += w * (J.transpose() * r);
+      // Lower triangles by rank-3 updates, the rotation rows' part on the
+      // leading 9 x 9 block only (at 18 x 6 Eigen's blocked GEMM spends more
+      // time packing than multiplying).
+      add_lower_rank3<9>(N, Jt_rot, 1.0);
+      add_lower_rank3<18>(N, Jt_tr, 1.0);
+      if (w < 1.0) {
+        add_lower_rank3<9>(D, Jt_rot, 1.0 - w);
+        add_lower_rank3<18>(D, Jt_tr, 1.0 - w);
+      }
+      g.noalias() += w * Jt.lazyProduct(r);
       q_all += c;
       // A component C_k = v_k S S^T (S selecting the translation or the
-      // orientation rows): with Y = L^-1 S, r^T P C_k P r = v_k |Y^T r_w|^2,
+      // orientation rows): with Y = W S, r^T P C_k P r = v_k |Y^T r_w|^2,
       // tr(P C_k) = v_k ||Y||^2, J^T P C_k P J = v_k U U^T, U = J_w^T Y.
-      const auto Yt = Linv.rightCols<3>();
-      q_t += 3.0 * vt * (Yt.transpose() * r).squaredNorm();
-      tr_t += 3.0 * vt * Yt.squaredNorm();
-      const Eigen::Matrix<double, 18, 3> Ut = J.transpose().lazyProduct(Yt);
-      Mt.triangularView<Eigen::Lower>() += (3.0 * vt) * Ut.lazyProduct(Ut.transpose());
+      // W is lower triangular: Y_t = W S_t is zero in its rotation rows.
+      const auto Wtt = W.bottomRightCorner<3, 3>();
+      q_t += 3.0 * vt * (Wtt.transpose() * r.tail<3>()).squaredNorm();
+      tr_t += 3.0 * vt * Wtt.squaredNorm();
+      Mat18x3 Ut, Uo;
+      component_images(Jt, W, Ut, Uo);
+      add_lower_rank3<18>(Mt, Ut, 3.0 * vt);
       if (vo > 0) {
-        const auto Yo = Linv.leftCols<3>();
+        const auto Yo = W.leftCols<3>();
         q_o += vo * (Yo.transpose() * r).squaredNorm();
         tr_o += vo * Yo.squaredNorm();
-        const Eigen::Matrix<double, 18, 3> Uo = J.transpose().lazyProduct(Yo);
-        Mo.triangularView<Eigen::Lower>() += vo * Uo.lazyProduct(Uo.transpose());
+        add_lower_rank3<18>(Mo, Uo, vo);
       }
     };
 
@@ -129,22 +130,21 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
     Jac6x18 J_raw;
     Mat6 Qr;
     for (std::size_t i = 0; i < n; ++i) {
-      sample_linearise(s[i], e, r_raw, J_raw, Qr);
+      sample_linearise(s[i], e, r_raw, J_raw, Qr, theta_known && use[i] ? &theta[i] : nullptr);
       Mat6 cov = Qr * vr;
       cov.diagonal().tail<3>().array() += 3.0 * vt;
       cov.diagonal().head<3>().array() += vo;
-      Eigen::LLT<Mat6> llt(cov);
-      if (llt.info() != Eigen::Success) {
+      if (!inverse_cholesky(cov, L[i])) {
         rep.ok = false;
         return rep;
       }
-      L[i] = lower_inverse(llt.matrixL());
-      chi2[i] = (L[i] * r_raw).squaredNorm();
+      const Vec6 r_w = L[i] * r_raw;
+      chi2[i] = r_w.squaredNorm();
       if (it == 0) continue;  // the median scale first (below)
       if (decide) use[i] = !reject || chi2[i] <= o.outlier_chi2;
       if (!use[i]) continue;
       ++m;
-      accumulate(L[i], r_raw, J_raw);
+      accumulate(L[i], r_w, J_raw);
     }
     // 2. First iteration: the prior scaled so that the median sample has the
     // median chi^2(6), whatever the prior's overall level (without noise
@@ -163,7 +163,7 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
         use[i] = true;
         ++m;
         sample_residual_jacobian(s[i], e, r_raw, J_raw);
-        accumulate(L[i], r_raw, J_raw);
+        accumulate(L[i], L[i] * r_raw, J_raw);
       }
     }
     rep.inliers = m;
@@ -177,6 +177,7 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
     const Mat18 H = N - D;
 
     // 5. One Levenberg-Marquardt step on X, Y, Z with these weights.
+    theta_known = false;
     bool settled = false;
     for (int tries = 0; tries < 12; ++tries) {
       Mat18 A = H;
@@ -194,10 +195,11 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
       const bool tiny = d.dot(H * d) < 1e-4 ||
                         (d.head<9>().cwiseAbs().maxCoeff() < 1e-10 && d.tail<9>().cwiseAbs().maxCoeff() < 1e-7);
       const Estimate cand = apply_step(e, d);
-      const double c = cost_at(s, use, cand, L, o.huber_chi2);
+      const double c = cost_at(s, use, cand, L, o.huber_chi2, theta);
       if (c <= cost) {
         settled = tiny || cost - c <= 1e-9 * cost;
         e = cand;
+        theta_known = true;
         lambda = std::max(lambda * 0.1, 1e-9);
         break;
       }

@@ -5,52 +5,18 @@
 #include <cmath>
 
 #include "algo/calib/closed_form.hpp"
+#include "algo/calib/whitening.hpp"
 
 namespace ovicut::calib {
 namespace {
 
-struct Normal {
-  Mat18 H;
-  Vec18 g;
-  double cost;
-  bool ok;
-};
-
-// Cholesky factors of the samples' covariances, evaluated once per LM run at
-// its start (the weights are frozen during a run, so the weighted problem is
-// a fixed least squares and Gauss-Newton converges fast). 147 kB: solver
-// stack, no heap.
-using Factors = std::array<Mat6, kMaxSamples>;
-
-bool factorise(SampleSpan s, const Mask& use, const Estimate& ce, const NoiseModel& nm, Factors& L) {
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (!use[i]) continue;
-    Eigen::LLT<Mat6> llt(sample_covariance(s[i], ce, nm));
-    if (llt.info() != Eigen::Success) return false;
-    L[i] = llt.matrixL();
-  }
-  return true;
-}
-
-void accumulate(SampleSpan s, const Mask& use, const Estimate& e, const Factors& L, double c2, Normal& out) {
-  out.H.setZero();
-  out.g.setZero();
-  out.cost = 0;
-  out.ok = true;
-  Vec6 r;
-  Jac6x18 J;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (!use[i]) continue;
-    sample_residual_jacobian(s[i], e, r, J);
-    L[i].triangularView<Eigen::Lower>().solveInPlace(r);
-    L[i].triangularView<Eigen::Lower>().solveInPlace(J);
-    const double chi2 = r.squaredNorm();
-    const double w = c2 > 0 ? 1.0 / (1.0 + chi2 / c2) : 1.0;
-    out.cost += c2 > 0 ? c2 * std::log1p(chi2 / c2) : chi2;
-    out.H.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose(), w);
-    out.g.noalias() += w * (J.transpose() * r);
-  }
-  out.H.triangularView<Eigen::StrictlyUpper>() = out.H.transpose();
+// Covariance of a sample's residual under nm from its rotation part Q_r
+// (as sample_covariance), and its inverse Cholesky factor.
+bool whitening_of(const Mat6& Qr, const NoiseModel& nm, Mat6& W) {
+  Mat6 cov = Qr * (nm.rot_rad * nm.rot_rad);
+  cov.diagonal().tail<3>().array() += 3.0 * nm.trans_mm * nm.trans_mm;
+  cov.diagonal().head<3>().array() += nm.orient_rad * nm.orient_rad;
+  return inverse_cholesky(cov, W);
 }
 
 }  // namespace
@@ -58,11 +24,14 @@ void accumulate(SampleSpan s, const Mask& use, const Estimate& e, const Factors&
 double prior_variance_factor(SampleSpan s, const Mask& use, const Estimate& e, const NoiseModel& prior) {
   double sum = 0;
   std::size_t m = 0;
+  Vec6 r;
+  Jac6x18 J;
+  Mat6 Qr, W;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (!use[i]) continue;
-    Vec6 r = sample_residual(s[i], e);
-    if (!whiten(sample_covariance(s[i], e, prior), r, nullptr)) return NAN;
-    sum += r.squaredNorm();
+    sample_linearise(s[i], e, r, J, Qr);
+    if (!whitening_of(Qr, prior, W)) return NAN;
+    sum += (W * r).squaredNorm();
     ++m;
   }
   const double dof = 6.0 * static_cast<double>(m) - 18.0;
@@ -83,31 +52,35 @@ Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const No
   r.residuals.clear();
   r.outliers.clear();
   double sr = 0, st = 0, chi2_sum = 0;
-  Normal N;
-  {
-    Factors L;
-    if (!factorise(s, use, e, nm, L))
-      return unexpected(make_error(CalibErrorCode::NumericalFailure, "covariance not positive definite"));
-    accumulate(s, use, e, L, 0.0, N);
-  }
+  // One pass: every sample's residual and chi^2, the inliers' normal matrix
+  // J^T P J (lower triangle, mirrored below).
+  Mat18 N = Mat18::Zero();
+  Vec6 raw;
+  Jac6x18 J;
+  Mat6 Qr, W;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const Vec6 raw = sample_residual(s[i], e);
-    Vec6 w = raw;
-    whiten(sample_covariance(s[i], e, nm), w, nullptr);
+    sample_linearise(s[i], e, raw, J, Qr);
+    const bool whitened = whitening_of(Qr, nm, W);
+    if (!whitened && use[i])
+      return unexpected(make_error(CalibErrorCode::NumericalFailure, "covariance not positive definite"));
     SampleResidual sr_i;
     sr_i.rot_deg = rad2deg(raw.head<3>().norm());
     sr_i.trans_mm = raw.tail<3>().norm();
-    sr_i.chi2 = w.squaredNorm();
+    sr_i.chi2 = whitened ? (W * raw).squaredNorm() : raw.squaredNorm();  // an outlier's: unweighted if need be
     sr_i.outlier = !use[i];
     r.residuals.push_back(sr_i);
     if (!use[i]) {
       r.outliers.push_back(static_cast<std::uint16_t>(i));
       continue;
     }
+    const Mat18x6 Jt = whitened_jacobian_t(W, J);
+    add_lower_rank3<9>(N, Jt.leftCols<3>(), 1.0);
+    add_lower_rank3<18>(N, Jt.rightCols<3>(), 1.0);
     sr += sr_i.rot_deg * sr_i.rot_deg;
     st += sr_i.trans_mm * sr_i.trans_mm;
     chi2_sum += sr_i.chi2;
   }
+  N.triangularView<Eigen::StrictlyUpper>() = N.transpose();
   r.samples_used = nin;
   r.rms_rot_deg = std::sqrt(sr / static_cast<double>(nin));
   r.rms_trans_mm = std::sqrt(st / static_cast<double>(nin));
@@ -118,7 +91,7 @@ Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const No
   r.noise.orient_deg = rad2deg(nm.orient_rad);
   r.noise.trans_mm = nm.trans_mm;
   r.noise.prior_variance_factor = r.variance_factor;
-  Eigen::LDLT<Mat18> ldlt(N.H);
+  Eigen::LDLT<Mat18> ldlt(N);
   const Mat18 cov = ldlt.solve(Mat18::Identity()) * r.variance_factor;
   if (ldlt.info() != Eigen::Success || !cov.allFinite())
     return unexpected(make_error(CalibErrorCode::Degenerate, "degenerate sample set: the normal matrix is singular"));

@@ -20,24 +20,28 @@ namespace {
 // The rotations, lever arms and rotation residual of one sample at an
 // estimate, shared by the residual's Jacobian and its rotation covariance.
 struct Chain {
-  Mat3 RAX, RXB, RYC, RCZ, E, K, KEt;
+  Mat3 RAX, RYC, RCZ, RQ, E, K, KEt;
   Vec3 uA, uC, tP, tQ, th;
+  Vec3 p, q;  // the lever arms R_A u_A and R_Y R_C t_Z (rotation noise of A and of C)
 };
 
-Chain chain_of(const Sample& s, const Estimate& e) {
+// theta: the rotation residual if known (sample_residual at e gives the
+// same bits: the same products in the same order), else its log is taken.
+Chain chain_of(const Sample& s, const Estimate& e, const Vec3* theta = nullptr) {
   Chain c;
   c.RAX = s.A.R * e.X.R;
-  c.RXB = e.X.R * s.B.R;
   c.RYC = e.Y.R * s.C.R;
   c.RCZ = s.C.R * e.Z.R;
   const Mat3 RP = c.RAX * s.B.R;
-  const Mat3 RQ = c.RYC * e.Z.R;
+  c.RQ = c.RYC * e.Z.R;
   c.uA = e.X.R * s.B.t + e.X.t;
-  c.tP = s.A.R * c.uA + s.A.t;
+  c.p = s.A.R * c.uA;
+  c.tP = c.p + s.A.t;
   c.uC = s.C.R * e.Z.t + s.C.t;
   c.tQ = e.Y.R * c.uC + e.Y.t;
-  c.E = RP.transpose() * RQ;
-  c.th = so3_log(c.E);
+  c.q = c.RYC * e.Z.t;
+  c.E = RP.transpose() * c.RQ;
+  c.th = theta ? *theta : so3_log(c.E);
   c.K = jr_inv(c.th);
   c.KEt = c.K * c.E.transpose();
   return c;
@@ -57,16 +61,24 @@ void residual_and_jacobian(const Sample& s, const Estimate& e, const Chain& c, V
   J.block<3, 3>(3, 15) = c.RYC;
 }
 
-// Noise map G restricted to the rotation noise (6 x 9: columns w_A, w_B,
-// w_C), and Q_r = G G^T.
-Mat6 rotation_covariance(const Sample& s, const Estimate& e, const Chain& c) {
-  Eigen::Matrix<double, 6, 9> G = Eigen::Matrix<double, 6, 9>::Zero();
-  G.block<3, 3>(0, 0) = -c.KEt * c.RXB.transpose();
-  G.block<3, 3>(0, 3) = -c.KEt;
-  G.block<3, 3>(0, 6) = c.K * e.Z.R.transpose();
-  G.block<3, 3>(3, 0) = s.A.R * skew(c.uA);
-  G.block<3, 3>(3, 6) = -c.RYC * skew(e.Z.t);
-  return G.lazyProduct(G.transpose());
+// Q_r = G G^T for the noise map G restricted to the rotation noise (6 x 9:
+// columns w_A, w_B, w_C), in closed form; the rotations in G cancel:
+//   G = [ -K E^T R_XB^T   -K E^T   K R_Z^T       ]
+//       [ R_A [u_A]x       0       -R_YC [t_Z]x  ]
+// top left 3 K K^T; bottom left -[p + q]x R_Q K^T (R_XB E = R_A^T R_Q,
+// R [v]x = [R v]x R); bottom right [p]x [p]x^T + [q]x [q]x^T, with
+// [v]x [v]x^T = |v|^2 I - v v^T. A third of the products of G G^T.
+Mat6 rotation_covariance(const Chain& c) {
+  Mat6 Q;
+  Q.topLeftCorner<3, 3>().noalias() = 3.0 * c.K.lazyProduct(c.K.transpose());
+  Mat3 SR;
+  SR.noalias() = skew(c.p + c.q) * c.RQ;
+  Q.bottomLeftCorner<3, 3>().noalias() = -SR.lazyProduct(c.K.transpose());
+  Mat3 BR = -(c.p * c.p.transpose()) - c.q * c.q.transpose();
+  BR.diagonal().array() += c.p.squaredNorm() + c.q.squaredNorm();
+  Q.bottomRightCorner<3, 3>() = BR;
+  Q.triangularView<Eigen::StrictlyUpper>() = Q.transpose();  // exactly symmetric
+  return Q;
 }
 
 }  // namespace
@@ -75,16 +87,14 @@ void sample_residual_jacobian(const Sample& s, const Estimate& e, Vec6& r, Jac6x
   residual_and_jacobian(s, e, chain_of(s, e), r, J);
 }
 
-void sample_linearise(const Sample& s, const Estimate& e, Vec6& r, Jac6x18& J, Mat6& Qr) {
+void sample_linearise(const Sample& s, const Estimate& e, Vec6& r, Jac6x18& J, Mat6& Qr, const Vec3* theta) {
   // One chain for both (the solver's inner loop).
-  const Chain c = chain_of(s, e);
+  const Chain c = chain_of(s, e, theta);
   residual_and_jacobian(s, e, c, r, J);
-  Qr = rotation_covariance(s, e, c);
+  Qr = rotation_covariance(c);
 }
 
-Mat6 sample_rotation_covariance(const Sample& s, const Estimate& e) {
-  return rotation_covariance(s, e, chain_of(s, e));
-}
+Mat6 sample_rotation_covariance(const Sample& s, const Estimate& e) { return rotation_covariance(chain_of(s, e)); }
 
 Mat6 sample_covariance(const Sample& s, const Estimate& e, const NoiseModel& n) {
   // The translation noise of A, B and C reaches d through -I, -R_A R_X and

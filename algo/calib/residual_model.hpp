@@ -30,8 +30,11 @@ Vec6 sample_residual(const Sample& s, const Estimate& e);
 
 // Raw residual and its Jacobian with respect to the 18 parameters.
 void sample_residual_jacobian(const Sample& s, const Estimate& e, Vec6& r, Jac6x18& J);
-// Both, and Q_r (sample_rotation_covariance), in one pass.
-void sample_linearise(const Sample& s, const Estimate& e, Vec6& r, Jac6x18& J, Mat6& Qr);
+// Both, and Q_r (sample_rotation_covariance), in one pass. theta, if given:
+// the rotation residual r.head<3>() of sample_residual at the same estimate
+// (the solver has it from its cost evaluation), so that its log is not taken
+// twice.
+void sample_linearise(const Sample& s, const Estimate& e, Vec6& r, Jac6x18& J, Mat6& Qr, const Vec3* theta = nullptr);
 
 // Covariance of r propagated from the noise model, at the estimate:
 // s_r^2 Q_r + 3 s_t^2 diag(0, 0, 0, 1, 1, 1) + s_o^2 diag(1, 1, 1, 0, 0, 0),

@@ -43,12 +43,16 @@ Vec3 so3_log(const Mat3& R) {
 }
 
 Mat3 jr_inv(const Vec3& t) {
+  // I + T / 2 + c T^2 with T = [t]x, T^2 = t t^T - |t|^2 I (no matrix product).
   const double th2 = t.squaredNorm();
-  const Mat3 T = skew(t);
-  if (th2 < 1e-10) return Mat3::Identity() + 0.5 * T + (1.0 / 12.0) * T * T;
-  const double th = std::sqrt(th2);
-  const double c = 1.0 / th2 - (1.0 + std::cos(th)) / (2.0 * th * std::sin(th));
-  return Mat3::Identity() + 0.5 * T + c * T * T;
+  double c = 1.0 / 12.0;
+  if (th2 >= 1e-10) {
+    const double th = std::sqrt(th2);
+    c = 1.0 / th2 - (1.0 + std::cos(th)) / (2.0 * th * std::sin(th));
+  }
+  Mat3 K = c * (t * t.transpose()) + 0.5 * skew(t);
+  K.diagonal().array() += 1.0 - c * th2;
+  return K;
 }
 
 Mat3 nearest_orthogonal(const Mat3& M) {

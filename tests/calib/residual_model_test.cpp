@@ -49,6 +49,66 @@ TEST(CalibResidual, LinearisationMatchesTheSeparateFunctions) {
   }
 }
 
+// Q_r in closed form against its definition G G^T, with the noise map G
+// (residual against right perturbations of the measured rotations of A, B
+// and C) taken by central differences, away from the solution.
+TEST(CalibResidual, RotationCovarianceIsTheNoiseMapSquared) {
+  auto set = test::make_set(13, 12, 0.5, 1.0);
+  ASSERT_TRUE(set);
+  Vec18 off;
+  for (int k = 0; k < 18; ++k) off(k) = (k < 9 ? 0.03 : 3.0) * std::cos(2.0 + k);
+  const Estimate e = apply_step(set->truth, off);
+  for (std::size_t i = 0; i < set->measured.size(); ++i) {
+    const Sample& s = set->measured[i];
+    Eigen::Matrix<double, 6, 9> G;
+    const double h = 1e-6;
+    for (int k = 0; k < 9; ++k) {
+      Vec3 w = Vec3::Zero();
+      w(k % 3) = h;
+      auto moved = [&](double sign) {
+        Sample m = s;
+        Pose& p = k < 3 ? m.A : (k < 6 ? m.B : m.C);
+        p.R = p.R * so3_exp(sign * w);
+        return sample_residual(m, e);
+      };
+      G.col(k) = (moved(1) - moved(-1)) / (2 * h);
+    }
+    const Mat6 ref = G * G.transpose();
+    const Mat6 Q = sample_rotation_covariance(s, e);
+    // Block by block: the lever arms (mm) make the translation block 1e5 x
+    // the rotation block (rad).
+    for (int a = 0; a < 6; a += 3)
+      for (int b = 0; b <= a; b += 3) {
+        const Mat3 diff = (Q - ref).block<3, 3>(a, b), want = ref.block<3, 3>(a, b);
+        EXPECT_LT(diff.norm(), 1e-6 * want.norm()) << "sample " << i << ", block " << a << ", " << b << "\n"
+                                                   << Q << "\n\n"
+                                                   << ref;
+      }
+    EXPECT_EQ(Q, Q.transpose()) << "sample " << i;  // exactly symmetric: the Cholesky reads one triangle
+  }
+}
+
+// The solver hands the linearisation the rotation residual of its last cost
+// evaluation: that must be the log it would take itself, to the bit.
+TEST(CalibResidual, LinearisationFromAKnownRotationResidualIsTheSame) {
+  auto set = test::make_set(14, 12, 0.5, 1.0);
+  ASSERT_TRUE(set);
+  Vec18 off;
+  for (int k = 0; k < 18; ++k) off(k) = (k < 9 ? 0.02 : 3.0) * std::sin(3.0 + k);
+  const Estimate e = apply_step(set->truth, off);
+  for (std::size_t i = 0; i < set->measured.size(); ++i) {
+    const Vec3 theta = sample_residual(set->measured[i], e).head<3>();
+    Vec6 r, r1;
+    Jac6x18 J, J1;
+    Mat6 Q, Q1;
+    sample_linearise(set->measured[i], e, r, J, Q);
+    sample_linearise(set->measured[i], e, r1, J1, Q1, &theta);
+    EXPECT_EQ(r, r1) << i;
+    EXPECT_EQ(J, J1) << i;
+    EXPECT_EQ(Q, Q1) << i;
+  }
+}
+
 TEST(CalibResidual, JacobianMatchesFiniteDifferences) {
   auto set = test::make_set(11, 12, 0.5, 1.0);
   ASSERT_TRUE(set);
