@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "algo/calib/normal_inverse.hpp"
 #include "algo/calib/residual_model.hpp"
 #include "algo/calib/whitening.hpp"
 
@@ -213,7 +214,7 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
 
     // 6. Variance components (Foerstner), from the residuals at the step's start.
     const Eigen::LDLT<Mat18> nl(N);
-    const Mat18 Ninv = nl.solve(Mat18::Identity());
+    const Mat18 Ninv = normal_inverse(nl);
     const double red = 6.0 * static_cast<double>(m) - 18.0;
     const double r_t = tr_t - Ninv.cwiseProduct(Mt).sum();
     const double r_o = tr_o - Ninv.cwiseProduct(Mo).sum();

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "algo/calib/closed_form.hpp"
+#include "algo/calib/normal_inverse.hpp"
 #include "algo/calib/whitening.hpp"
 
 namespace ovicut::calib {
@@ -21,24 +22,8 @@ bool whitening_of(const Mat6& Qr, const NoiseModel& nm, Mat6& W) {
 
 }  // namespace
 
-double prior_variance_factor(SampleSpan s, const Mask& use, const Estimate& e, const NoiseModel& prior) {
-  double sum = 0;
-  std::size_t m = 0;
-  Vec6 r;
-  Jac6x18 J;
-  Mat6 Qr, W;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (!use[i]) continue;
-    sample_linearise(s[i], e, r, J, Qr);
-    if (!whitening_of(Qr, prior, W)) return NAN;
-    sum += (W * r).squaredNorm();
-    ++m;
-  }
-  const double dof = 6.0 * static_cast<double>(m) - 18.0;
-  return dof > 0 ? sum / dof : 0.0;
-}
-
-Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const NoiseModel& nm, CalibResult& r) {
+Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const NoiseModel& nm, CalibResult& r,
+                                         const NoiseModel* prior) {
   const Estimate& e = r.est;
   std::size_t nin = 0;
   for (std::size_t i = 0; i < s.size(); ++i) nin += use[i] ? 1 : 0;
@@ -51,7 +36,8 @@ Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const No
 
   r.residuals.clear();
   r.outliers.clear();
-  double sr = 0, st = 0, chi2_sum = 0;
+  double sr = 0, st = 0, chi2_sum = 0, prior_chi2_sum = 0;
+  bool prior_ok = true;
   // One pass: every sample's residual and chi^2, the inliers' normal matrix
   // J^T P J (lower triangle, mirrored below).
   Mat18 N = Mat18::Zero();
@@ -76,6 +62,10 @@ Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const No
     const Mat18x6 Jt = whitened_jacobian_t(W, J);
     add_lower_rank3<9>(N, Jt.leftCols<3>(), 1.0);
     add_lower_rank3<18>(N, Jt.rightCols<3>(), 1.0);
+    if (prior) {
+      prior_ok = prior_ok && whitening_of(Qr, *prior, W);
+      if (prior_ok) prior_chi2_sum += (W * raw).squaredNorm();
+    }
     sr += sr_i.rot_deg * sr_i.rot_deg;
     st += sr_i.trans_mm * sr_i.trans_mm;
     chi2_sum += sr_i.chi2;
@@ -91,8 +81,9 @@ Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const No
   r.noise.orient_deg = rad2deg(nm.orient_rad);
   r.noise.trans_mm = nm.trans_mm;
   r.noise.prior_variance_factor = r.variance_factor;
+  if (prior) r.noise.prior_variance_factor = !prior_ok ? NAN : (dof > 0 ? prior_chi2_sum / dof : 0.0);
   Eigen::LDLT<Mat18> ldlt(N);
-  const Mat18 cov = ldlt.solve(Mat18::Identity()) * r.variance_factor;
+  const Mat18 cov = normal_inverse(ldlt) * r.variance_factor;
   if (ldlt.info() != Eigen::Success || !cov.allFinite())
     return unexpected(make_error(CalibErrorCode::Degenerate, "degenerate sample set: the normal matrix is singular"));
   PoseStd* out[3] = {&r.std_X, &r.std_Y, &r.std_Z};

@@ -11,12 +11,12 @@ namespace ovicut::calib {
 using Mask = std::array<bool, kMaxSamples>;
 using Chi2 = std::array<double, kMaxSamples>;
 
-// Sum of chi^2 over the masked samples under `prior` / (6 m - 18).
-double prior_variance_factor(SampleSpan s, const Mask& use, const Estimate& e, const NoiseModel& prior);
-
 // Fills residuals, rms, standard deviations and variance factor of r for the
 // estimate r.est, the inliers `use`, and the outlier list. Returns an error
-// if the set is degenerate at the estimate.
-Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const NoiseModel& nm, CalibResult& r);
+// if the set is degenerate at the estimate. prior, if given: the noise
+// levels' prior_variance_factor is the inliers' chi^2 under it / (6 m - 18)
+// (NaN if a covariance under it is not positive definite), in the same pass.
+Expected<void, CalibError> finish_result(SampleSpan s, const Mask& use, const NoiseModel& nm, CalibResult& r,
+                                         const NoiseModel* prior = nullptr);
 
 }  // namespace ovicut::calib

@@ -40,7 +40,7 @@ CalibOutcome solve_robust(SampleSpan s, const RobustOptions& opt) {
                                  kMinInliers));
   res.iterations = jr.iterations;
   res.converged = jr.converged;
-  auto fin = finish_result(s, use, jr.noise, res);
+  auto fin = finish_result(s, use, jr.noise, res, &opt.noise);
   if (!fin) return unexpected(fin.error());
   NoiseLevels& nl = res.noise;
   nl.estimated = opt.estimate_noise;
@@ -56,7 +56,6 @@ CalibOutcome solve_robust(SampleSpan s, const RobustOptions& opt) {
   nl.rot_deg_std = jr.redundancy_rot > 0 ? nl.rot_deg / std::sqrt(2.0 * jr.redundancy_rot) : 0.0;
   nl.trans_mm_std = jr.redundancy_trans > 0 ? nl.trans_mm / std::sqrt(2.0 * jr.redundancy_trans) : 0.0;
   nl.iterations = jr.iterations;
-  nl.prior_variance_factor = prior_variance_factor(s, use, res.est, opt.noise);
   return res;
 }
 

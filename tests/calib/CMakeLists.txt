@@ -3,7 +3,7 @@
 # solver tests do not depend on the rest of the simulator library.
 set(calib_sim_sources ${PROJECT_SOURCE_DIR}/sim/calib/calib_samples.cpp ${PROJECT_SOURCE_DIR}/sim/calib/sample_file_writer.cpp)
 ovicut_test(calib_solver_test
-  SOURCES residual_model_test.cpp whitening_test.cpp robust_test.cpp paper_test.cpp sim_test.cpp alloc_test.cpp ml_parity_test.cpp noise_estimate_test.cpp
+  SOURCES residual_model_test.cpp whitening_test.cpp normal_inverse_test.cpp robust_test.cpp paper_test.cpp sim_test.cpp alloc_test.cpp ml_parity_test.cpp noise_estimate_test.cpp
     ml_reference.cpp ${calib_sim_sources}
   LINKS ovicut_algo ovicut_test_support
   LABELS unit)
