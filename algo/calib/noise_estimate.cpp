@@ -81,11 +81,12 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
     Mat18 N = Mat18::Zero(), D = Mat18::Zero(), Mt = Mat18::Zero(), Mo = Mat18::Zero();
     Vec18 g = Vec18::Zero();
     double cost = 0, q_all = 0, q_t = 0, tr_t = 0, q_o = 0, tr_o = 0;
-    // r_w: the whitened residual W r (its squared norm is chi2).
-    const auto accumulate = [&](const Mat6& W, const Vec6& r, const Jac6x18& J_raw) {
+    // One sample's share: W its inverse Cholesky factor, r_w = W r its whitened
+    // residual (chi^2 = |r_w|^2), J_raw its Jacobian.
+    const auto accumulate = [&](const Mat6& W, const Vec6& r_w, const Jac6x18& J_raw) {
       const Mat18x6 Jt = whitened_jacobian_t(W, J_raw);  // (W J)^T; rows 9-17 of columns 0-2 zero
       const auto Jt_rot = Jt.leftCols<3>(), Jt_tr = Jt.rightCols<3>();
-      const double c = r.squaredNorm();
+      const double c = r_w.squaredNorm();
       const double w = huber_weight(c, o.huber_chi2);
       cost += huber(c, o.huber_chi2);
       // Lower triangles by rank-3 updates, the rotation rows' part on the
@@ -97,21 +98,21 @@ JointReport refine_joint(SampleSpan s, const JointOptions& o, Estimate& e, Mask&
         add_lower_rank3<9>(D, Jt_rot, 1.0 - w);
         add_lower_rank3<18>(D, Jt_tr, 1.0 - w);
       }
-      g.noalias() += w * Jt.lazyProduct(r);
+      g.noalias() += w * Jt.lazyProduct(r_w);
       q_all += c;
       // A component C_k = v_k S S^T (S selecting the translation or the
       // orientation rows): with Y = W S, r^T P C_k P r = v_k |Y^T r_w|^2,
       // tr(P C_k) = v_k ||Y||^2, J^T P C_k P J = v_k U U^T, U = J_w^T Y.
       // W is lower triangular: Y_t = W S_t is zero in its rotation rows.
       const auto Wtt = W.bottomRightCorner<3, 3>();
-      q_t += 3.0 * vt * (Wtt.transpose() * r.tail<3>()).squaredNorm();
+      q_t += 3.0 * vt * (Wtt.transpose() * r_w.tail<3>()).squaredNorm();
       tr_t += 3.0 * vt * Wtt.squaredNorm();
       Mat18x3 Ut, Uo;
       component_images(Jt, W, Ut, Uo);
       add_lower_rank3<18>(Mt, Ut, 3.0 * vt);
       if (vo > 0) {
         const auto Yo = W.leftCols<3>();
-        q_o += vo * (Yo.transpose() * r).squaredNorm();
+        q_o += vo * (Yo.transpose() * r_w).squaredNorm();
         tr_o += vo * Yo.squaredNorm();
         add_lower_rank3<18>(Mo, Uo, vo);
       }
