@@ -2,6 +2,7 @@
 // differences, the propagated covariance against Monte Carlo.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "algo/calib/residual_model.hpp"
@@ -9,6 +10,15 @@
 
 namespace ovicut::calib {
 namespace {
+
+// The truth moved by a fixed step, `rot` rad in the rotations and 3 mm in the
+// translations, in a pattern set by the wave and its phase: evaluated away
+// from the solution, the residuals are not zero.
+Estimate moved_truth(const Estimate& truth, double rot, bool sine, double phase) {
+  Vec18 off;
+  for (int k = 0; k < 18; ++k) off(k) = (k < 9 ? rot : 3.0) * (sine ? std::sin(phase + k) : std::cos(phase + k));
+  return apply_step(truth, off);
+}
 
 TEST(CalibSo3, ExpLogRoundTrip) {
   std::mt19937_64 g(3);
@@ -33,9 +43,7 @@ TEST(CalibSo3, JrInvIsInverseRightJacobian) {
 TEST(CalibResidual, LinearisationMatchesTheSeparateFunctions) {
   auto set = test::make_set(12, 12, 0.5, 1.0);
   ASSERT_TRUE(set);
-  Vec18 off;
-  for (int k = 0; k < 18; ++k) off(k) = (k < 9 ? 0.02 : 3.0) * std::cos(1.0 + k);
-  const Estimate e = apply_step(set->truth, off);
+  const Estimate e = moved_truth(set->truth, 0.02, false, 1.0);
   for (std::size_t i = 0; i < set->measured.size(); ++i) {
     Vec6 r, r1;
     Jac6x18 J, J1;
@@ -55,9 +63,7 @@ TEST(CalibResidual, LinearisationMatchesTheSeparateFunctions) {
 TEST(CalibResidual, RotationCovarianceIsTheNoiseMapSquared) {
   auto set = test::make_set(13, 12, 0.5, 1.0);
   ASSERT_TRUE(set);
-  Vec18 off;
-  for (int k = 0; k < 18; ++k) off(k) = (k < 9 ? 0.03 : 3.0) * std::cos(2.0 + k);
-  const Estimate e = apply_step(set->truth, off);
+  const Estimate e = moved_truth(set->truth, 0.03, false, 2.0);
   for (std::size_t i = 0; i < set->measured.size(); ++i) {
     const Sample& s = set->measured[i];
     Eigen::Matrix<double, 6, 9> G;
@@ -93,9 +99,7 @@ TEST(CalibResidual, RotationCovarianceIsTheNoiseMapSquared) {
 TEST(CalibResidual, LinearisationFromAKnownRotationResidualIsTheSame) {
   auto set = test::make_set(14, 12, 0.5, 1.0);
   ASSERT_TRUE(set);
-  Vec18 off;
-  for (int k = 0; k < 18; ++k) off(k) = (k < 9 ? 0.02 : 3.0) * std::sin(3.0 + k);
-  const Estimate e = apply_step(set->truth, off);
+  const Estimate e = moved_truth(set->truth, 0.02, true, 3.0);
   for (std::size_t i = 0; i < set->measured.size(); ++i) {
     const Vec3 theta = sample_residual(set->measured[i], e).head<3>();
     Vec6 r, r1;
@@ -112,10 +116,7 @@ TEST(CalibResidual, LinearisationFromAKnownRotationResidualIsTheSame) {
 TEST(CalibResidual, JacobianMatchesFiniteDifferences) {
   auto set = test::make_set(11, 12, 0.5, 1.0);
   ASSERT_TRUE(set);
-  // Evaluate away from the solution so that the residual is not zero.
-  Vec18 off;
-  for (int k = 0; k < 18; ++k) off(k) = (k < 9 ? 0.02 : 3.0) * std::sin(1.0 + k);
-  const Estimate e = apply_step(set->truth, off);
+  const Estimate e = moved_truth(set->truth, 0.02, true, 1.0);
   for (std::size_t i = 0; i < set->measured.size(); ++i) {
     Vec6 r;
     Jac6x18 J;
