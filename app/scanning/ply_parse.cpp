@@ -1,15 +1,17 @@
 #include "app/scanning/ply_parse.hpp"
 
+#include "app/scanning/scan_text.hpp"
+
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <limits>
 #include <string_view>
 #include <vector>
 
 namespace ovicut::app {
+
+using namespace scan_text;
+
 namespace {
 
 enum class Type { None, I8, U8, I16, U16, I32, U32, F32, F64 };
@@ -103,56 +105,6 @@ struct Element {
   std::size_t line = 0;
   std::vector<Property> props;
 };
-
-// A cursor over text lines, counting them (1-based).
-struct Lines {
-  std::span<const char> b;
-  std::size_t pos = 0, line = 0;
-  bool next(std::string_view& out) {
-    if (pos >= b.size()) return false;
-    const char* s = b.data() + pos;
-    const void* nl = std::memchr(s, '\n', b.size() - pos);
-    const std::size_t len = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - s) : b.size() - pos;
-    pos += len + (nl ? 1 : 0);
-    ++line;
-    out = std::string_view(s, len);
-    if (!out.empty() && out.back() == '\r') out.remove_suffix(1);
-    return true;
-  }
-};
-
-// Splits on blanks into at most N tokens; returns the count (N+1 if more).
-template <std::size_t N>
-std::size_t split(std::string_view s, std::array<std::string_view, N>& tok) {
-  std::size_t n = 0, i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
-    if (i >= s.size()) break;
-    std::size_t j = i;
-    while (j < s.size() && s[j] != ' ' && s[j] != '\t') ++j;
-    if (n == N) return N + 1;
-    tok[n++] = s.substr(i, j - i);
-    i = j;
-  }
-  return n;
-}
-
-bool to_double(std::string_view s, double& v) {
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size();
-}
-
-std::string at_line(const std::string& name, std::size_t line, const std::string& what) {
-  return name + ":" + std::to_string(line) + ": " + what;
-}
-std::string at_byte(const std::string& name, std::size_t byte, const std::string& what) {
-  return name + ": byte " + std::to_string(byte) + ": " + what;
-}
-
-// Finite and within float's range: the cloud stores float, and a double
-// beyond FLT_MAX would become infinite (undefined behaviour; fuzz finding).
-bool coord_ok(double v) { return std::isfinite(v) && std::fabs(v) <= std::numeric_limits<float>::max(); }
-bool finite3(double x, double y, double z) { return coord_ok(x) && coord_ok(y) && coord_ok(z); }
 
 }  // namespace
 
@@ -377,32 +329,6 @@ bool parse_ply(std::span<const char> bytes, const std::string& name, std::size_t
              false;
     if (!finite3(v[0], v[1], v[2]))
       return err = at_byte(name, rec, "NaN or infinite coordinate in vertex " + std::to_string(r)), false;
-    out.push_back(cloud::Point(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])));
-  }
-  return true;
-}
-
-bool parse_xyz(std::span<const char> bytes, const std::string& name, std::size_t max_points, cloud::PointCloud& out,
-               std::string& err) {
-  Lines L{bytes};
-  std::string_view ln;
-  std::array<std::string_view, 16> tok{};
-  out.clear();
-  const std::size_t cap = std::min(max_points, out.capacity());
-  while (L.next(ln)) {
-    const std::size_t n = split(ln, tok);
-    if (n == 0 || tok[0][0] == '#') continue;
-    if (n < 3) return err = at_line(name, L.line, "expected three numbers x y z, found " + std::to_string(n)), false;
-    std::array<double, 3> v{};
-    for (std::size_t a = 0; a < 3; ++a) {
-      std::string_view s = tok[a];
-      if (!s.empty() && s.back() == ',') s.remove_suffix(1);
-      if (!to_double(s, v[a])) return err = at_line(name, L.line, "bad number \"" + std::string(tok[a]) + "\""), false;
-    }
-    if (!finite3(v[0], v[1], v[2])) return err = at_line(name, L.line, "NaN or infinite coordinate"), false;
-    if (out.size() >= cap)
-      return err = at_line(name, L.line, "more points than the capacity of " + std::to_string(cap) + " per scan"),
-             false;
     out.push_back(cloud::Point(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])));
   }
   return true;
