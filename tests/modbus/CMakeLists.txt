@@ -5,7 +5,7 @@ set(MODBUS_LIBS ovicut_sim ovicut_drivers ovicut_hal ovicut_config)
 
 ovicut_test(modbus_master_test SOURCES master_server_test.cpp LINKS ${MODBUS_LIBS} LABELS sim)
 ovicut_test(modbus_valve_terminal_test SOURCES valve_terminal_test.cpp LINKS ${MODBUS_LIBS} LABELS sim)
-ovicut_test(modbus_clamp_bank_test SOURCES clamp_bank_test.cpp clamp_bank_config_test.cpp LINKS ${MODBUS_LIBS} LABELS sim)
+ovicut_test(modbus_clamp_bank_test SOURCES clamp_bank_test.cpp clamp_bank_unit_test.cpp clamp_bank_config_test.cpp LINKS ${MODBUS_LIBS} LABELS sim)
 ovicut_test(modbus_safety_test SOURCES safety_inputs_test.cpp table_plan_test.cpp LINKS ${MODBUS_LIBS} LABELS unit)
 ovicut_test(modbus_alloc_test SOURCES alloc_test.cpp LINKS ${MODBUS_LIBS} ovicut_test_support LABELS sim)
 
