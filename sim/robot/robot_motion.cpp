@@ -1,7 +1,8 @@
 // RobotSimulator's motion: trapezoidal joint moves between targets, paths
 // along the tool positions at the model's Cartesian speed and acceleration
 // with zone-limited corner speeds, halts and dwells. The link
-// side (frames, commands, path downloads) is in robot_simulator.cpp.
+// side is in robot_simulator.cpp (frames, commands) and
+// robot_path_reception.cpp (path downloads).
 #include <algorithm>
 #include <cmath>
 

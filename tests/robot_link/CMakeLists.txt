@@ -26,6 +26,7 @@ add_library(ovicut_can_standalone STATIC
   ${PROJECT_SOURCE_DIR}/sim/can/virtual_can_bus.cpp
   ${PROJECT_SOURCE_DIR}/sim/robot/robot_simulator.cpp
   ${PROJECT_SOURCE_DIR}/sim/robot/robot_motion.cpp
+  ${PROJECT_SOURCE_DIR}/sim/robot/robot_path_reception.cpp
   scenario.cpp)
 target_include_directories(ovicut_can_standalone PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ovicut_can_standalone PUBLIC ovicut_algo ovicut_sanitize PRIVATE ovicut_warnings)
