@@ -29,7 +29,7 @@ endfunction()
 configure_file(${PROJECT_SOURCE_DIR}/config/embedded_sim_config.cpp.in
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_sim_config.cpp @ONLY)
 
-fuzz_lib(fuzz_lib_scan SOURCES app/scanning/ply_parse.cpp)
+fuzz_lib(fuzz_lib_scan SOURCES app/scanning/ply_parse.cpp app/scanning/xyz_parse.cpp)
 fuzz_lib(fuzz_lib_calib SOURCES app/calibration/sample_file.cpp app/calibration/calib_json.cpp app/support/json_syntax.cpp
   app/support/atomic_file.cpp algo/calib/so3.cpp LINKS nlohmann_json::nlohmann_json)
 fuzz_lib(fuzz_lib_config SOURCES config/loader.cpp config/toml_section.cpp config/load_calibration.cpp
